@@ -1,0 +1,41 @@
+//! Command-line arguments, parsed once into validated settings, and the commands.
+
+mod inspect;
+mod physics_args;
+mod replay;
+mod simulate;
+
+use clap::{Parser, Subcommand};
+pub use physics_args::PhysicsArgs;
+
+/// What a command that ran to the end found.
+pub enum Outcome {
+    Success,
+    /// Valid input, but no solution or a replay that does not reproduce (exit 1).
+    Failure(String),
+}
+
+#[derive(Parser, Debug)]
+#[command(name = "nudge", version, about = "Non-prehensile rearrangement planning in MuJoCo: push objects into their goals")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Print what the planner sees in a scene (robot, objects and properties, goals, obstacles).
+    Inspect(inspect::InspectArgs),
+    /// Propagate hand-given actions through MuJoCo and write them as a plan.
+    Simulate(simulate::SimulateArgs),
+    /// Re-simulate a plan and check that it reproduces (to 1e-9) and reaches every goal.
+    Replay(replay::ReplayArgs),
+}
+
+pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
+    match cli.command {
+        Command::Inspect(a) => inspect::run(a),
+        Command::Simulate(a) => simulate::run(a),
+        Command::Replay(a) => replay::run(a),
+    }
+}

@@ -1,0 +1,28 @@
+//! The library's error type: one variant per module, each carrying the offending file or name.
+
+use crate::physics::OverrideError;
+use crate::plan::PlanError;
+use crate::scene::SceneError;
+
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+    #[error(transparent)]
+    Override(#[from] OverrideError),
+    /// Valid syntax, invalid meaning (a flag value, an action string, a config entry).
+    #[error("{0}")]
+    Usage(String),
+    #[error("{path}: {message}")]
+    Io { path: std::path::PathBuf, message: String },
+}
+
+impl Error {
+    /// Every library error is bad input (exit code 2).
+    pub fn exit_code(&self) -> i32 {
+        2
+    }
+}

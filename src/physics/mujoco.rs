@@ -1,0 +1,329 @@
+//! The MuJoCo bridge: one `MjData` per propagator over a model shared read-only.
+
+use super::{Action, Contact, InvalidAction, Propagation, PropagationSettings, Propagator, RestState};
+use crate::geometry::Pose2;
+use crate::scene::{LoadedScene, Scene};
+use mujoco_rs::mujoco_c as ffi;
+use mujoco_rs::prelude::{MjData, MjModel};
+use std::sync::Arc;
+
+const STATE_SPEC: u32 = ffi::mjtState::mjSTATE_INTEGRATION as u32;
+const WARNING_NAMES: [&str; 7] = ["inertia", "contactfull", "cnstrfull", "badqpos", "badqvel", "badqacc", "badctrl"];
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum GeomRole {
+    Other,
+    Robot,
+    Obstacle,
+    Object(u16),
+}
+
+/// Counts that noise cannot touch, for statistics and benchmarks.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct StepCounters {
+    pub propagations: u64,
+    pub mj_steps: u64,
+    pub collision_queries: u64,
+}
+
+pub struct MujocoPropagator {
+    scene: Arc<Scene>,
+    data: MjData<Arc<MjModel>>,
+    roles: Vec<GeomRole>,
+    settings: PropagationSettings,
+    settle_limit: u32,
+    state_size: usize,
+    /// Bodies checked against the workspace each step: (body id, label).
+    tracked_bodies: Vec<(usize, String)>,
+    pub counters: StepCounters,
+}
+
+impl MujocoPropagator {
+    pub fn new(loaded: &LoadedScene, settings: PropagationSettings) -> Self {
+        let model = loaded.model.clone();
+        let scene = loaded.scene.clone();
+        let mut roles = vec![GeomRole::Other; model.ffi().ngeom as usize];
+        for &g in &scene.robot.geoms {
+            roles[g] = GeomRole::Robot;
+        }
+        for o in &scene.obstacles {
+            roles[o.geom] = GeomRole::Obstacle;
+        }
+        for (i, o) in scene.objects.iter().enumerate() {
+            for &g in &o.geoms {
+                roles[g] = GeomRole::Object(i as u16);
+            }
+        }
+        // SAFETY: a valid model.
+        let state_size = unsafe { ffi::mj_stateSize(model.ffi(), STATE_SPEC as i32) } as usize;
+        let timestep = model.ffi().opt.timestep;
+        let settle_limit = (settings.t_max / timestep).round().max(1.0) as u32;
+        let mut tracked_bodies = vec![(scene.robot.body, "the robot".to_string())];
+        tracked_bodies.extend(scene.objects.iter().map(|o| (o.body, format!("object '{}'", o.name))));
+        MujocoPropagator {
+            data: MjData::new(model),
+            scene,
+            roles,
+            settings,
+            settle_limit,
+            state_size,
+            tracked_bodies,
+            counters: StepCounters::default(),
+        }
+    }
+
+    pub fn scene(&self) -> &Arc<Scene> {
+        &self.scene
+    }
+    pub fn settings(&self) -> &PropagationSettings {
+        &self.settings
+    }
+    pub fn settle_limit(&self) -> u32 {
+        self.settle_limit
+    }
+
+    /// The start state exactly as a replaying client builds it: reset, set qpos with zero
+    /// velocity, `mj_forward`.
+    pub fn start_state(&mut self, qpos: &[f64]) -> RestState {
+        let (m, d) = self.raw();
+        // SAFETY: valid model/data pair; qpos has nq entries (checked by the caller's scene).
+        unsafe {
+            ffi::mj_resetData(m, d);
+            std::ptr::copy_nonoverlapping(qpos.as_ptr(), (*d).qpos, qpos.len().min((*m).nq as usize));
+            ffi::mj_forward(m, d);
+        }
+        self.capture()
+    }
+
+    fn raw(&mut self) -> (*const ffi::mjModel, *mut ffi::mjData) {
+        let m = self.data.model().ffi() as *const ffi::mjModel;
+        // SAFETY: MjData owns the pointer; we only use it while `self` is borrowed mutably.
+        let d = unsafe { self.data.ffi_mut() as *mut ffi::mjData };
+        (m, d)
+    }
+
+    fn qpos(&self) -> &[f64] {
+        let d = self.data.ffi();
+        // SAFETY: nq entries.
+        unsafe { std::slice::from_raw_parts(d.qpos, self.scene.nq) }
+    }
+    fn qvel(&self) -> &[f64] {
+        let d = self.data.ffi();
+        // SAFETY: nv entries.
+        unsafe { std::slice::from_raw_parts(d.qvel, self.scene.nv) }
+    }
+
+    /// Captures the current integration state and poses.
+    pub fn capture(&mut self) -> RestState {
+        let mut integration = vec![0.0; self.state_size];
+        let (m, d) = self.raw();
+        // SAFETY: the buffer has mj_stateSize entries.
+        unsafe { ffi::mj_getState(m, d, integration.as_mut_ptr(), STATE_SPEC as i32) };
+        let qpos = self.qpos().to_vec();
+        RestState { robot: self.scene.robot_pose(&qpos), objects: self.scene.object_poses(&qpos), integration, qpos }
+    }
+
+    /// Restores a saved integration state (bit exact).
+    pub fn restore(&mut self, state: &RestState) {
+        assert_eq!(state.integration.len(), self.state_size, "state from another model");
+        let (m, d) = self.raw();
+        // SAFETY: the buffer has mj_stateSize entries for this model.
+        unsafe { ffi::mj_setState(m, d, state.integration.as_ptr(), STATE_SPEC as i32) };
+    }
+
+    /// Open-loop re-simulation (replay): `push_steps` steps with `ctrl`, then `settle_steps`
+    /// with zero control, no rest detection and no validity checks.
+    pub fn run_open_loop(&mut self, from: &RestState, ctrl: [f64; 3], push_steps: u32, settle_steps: u32) -> RestState {
+        self.run_open_loop_with(from, ctrl, push_steps, settle_steps, |_| {})
+    }
+
+    /// As [`Self::run_open_loop`], calling `on_step` with qpos after every step (for animation).
+    pub fn run_open_loop_with(&mut self, from: &RestState, ctrl: [f64; 3], push_steps: u32, settle_steps: u32, mut on_step: impl FnMut(&[f64])) -> RestState {
+        self.restore(from);
+        self.set_ctrl(ctrl);
+        for _ in 0..push_steps {
+            self.step();
+            on_step(self.qpos());
+        }
+        self.set_ctrl([0.0; 3]);
+        for _ in 0..settle_steps {
+            self.step();
+            on_step(self.qpos());
+        }
+        self.capture()
+    }
+
+    fn warning_counts(&self) -> [i32; 7] {
+        let d = self.data.ffi();
+        std::array::from_fn(|i| d.warning[i].number)
+    }
+
+    /// Checks the contacts and workspace after a step (MuJoCo's contacts and body poses then
+    /// describe the state the step started from).
+    fn check_step(&self, step: u32, warnings_before: &[i32; 7]) -> Option<InvalidAction> {
+        let d = self.data.ffi();
+        let now = self.warning_counts();
+        if let Some(i) = (0..7).find(|&i| now[i] > warnings_before[i]) {
+            return Some(InvalidAction::MujocoWarning { warning: WARNING_NAMES[i].into(), step });
+        }
+        // SAFETY: ncon valid contacts.
+        let contacts = unsafe { std::slice::from_raw_parts(d.contact, d.ncon as usize) };
+        for c in contacts {
+            if c.exclude != 0 {
+                continue;
+            }
+            let (a, b) = (c.geom[0] as usize, c.geom[1] as usize);
+            let (ra, rb) = (self.roles[a], self.roles[b]);
+            if (ra == GeomRole::Robot && rb == GeomRole::Obstacle) || (rb == GeomRole::Robot && ra == GeomRole::Obstacle) {
+                let g = if ra == GeomRole::Obstacle { a } else { b };
+                return Some(InvalidAction::RobotHitObstacle { obstacle: self.obstacle_label(g), step });
+            }
+        }
+        // SAFETY: nbody * 3 entries.
+        let xpos = unsafe { std::slice::from_raw_parts(d.xpos, 3 * self.data.model().ffi().nbody as usize) };
+        for (body, label) in &self.tracked_bodies {
+            let (x, y) = (xpos[3 * body], xpos[3 * body + 1]);
+            if !self.scene.workspace.contains(x, y) {
+                return Some(InvalidAction::LeftWorkspace { body: label.clone(), step });
+            }
+        }
+        None
+    }
+
+    fn obstacle_label(&self, geom: usize) -> String {
+        match self.scene.obstacles.iter().find(|o| o.geom == geom) {
+            Some(o) if !o.name.is_empty() => format!("'{}'", o.name),
+            _ => format!("geom #{geom}"),
+        }
+    }
+
+    fn set_ctrl(&mut self, ctrl: [f64; 3]) {
+        let acts = self.scene.robot.actuators;
+        let d = self.raw().1;
+        // SAFETY: nu entries; actuator ids are < nu.
+        unsafe {
+            for k in 0..3 {
+                *(*d).ctrl.add(acts[k]) = ctrl[k];
+            }
+        }
+    }
+
+    fn step(&mut self) {
+        let (m, d) = self.raw();
+        // SAFETY: valid model/data pair.
+        unsafe { ffi::mj_step(m, d) };
+        self.counters.mj_steps += 1;
+    }
+
+    fn at_rest(&self) -> bool {
+        let threshold = self.settings.rest_velocity;
+        self.qvel().iter().all(|v| v.abs() < threshold)
+    }
+
+    fn finite(&self) -> bool {
+        self.qpos().iter().all(|x| x.is_finite()) && self.qvel().iter().all(|x| x.is_finite())
+    }
+}
+
+impl Propagator for MujocoPropagator {
+    fn propagate(&mut self, from: &RestState, action: &Action) -> Propagation {
+        self.counters.propagations += 1;
+        self.restore(from);
+        let warnings = self.warning_counts();
+        self.set_ctrl(action.ctrl);
+        let mut invalid = None;
+        for k in 0..action.push_steps {
+            self.step();
+            if let Some(why) = self.check_step(k, &warnings) {
+                invalid = Some(why);
+                break;
+            }
+            if !self.finite() {
+                invalid = Some(InvalidAction::NonFinite { step: k });
+                break;
+            }
+        }
+        if let Some(why) = invalid {
+            return Propagation { push_steps: action.push_steps, settle_steps: 0, outcome: Err(why) };
+        }
+        self.set_ctrl([0.0; 3]);
+        let mut settle = 0;
+        loop {
+            if self.at_rest() {
+                break;
+            }
+            if settle >= self.settle_limit {
+                return Propagation {
+                    push_steps: action.push_steps,
+                    settle_steps: settle,
+                    outcome: Err(InvalidAction::NoRest { settle_limit: self.settle_limit }),
+                };
+            }
+            self.step();
+            settle += 1;
+            let step = action.push_steps + settle - 1;
+            if let Some(why) = self.check_step(step, &warnings) {
+                return Propagation { push_steps: action.push_steps, settle_steps: settle, outcome: Err(why) };
+            }
+            if !self.finite() {
+                return Propagation { push_steps: action.push_steps, settle_steps: settle, outcome: Err(InvalidAction::NonFinite { step }) };
+            }
+        }
+        let end = self.capture();
+        // The last step's checks saw the state before it; check the rest poses themselves too.
+        let ws = self.scene.workspace;
+        let step = action.push_steps + settle;
+        if !ws.contains(end.robot.x, end.robot.y) {
+            return Propagation { push_steps: action.push_steps, settle_steps: settle, outcome: Err(InvalidAction::LeftWorkspace { body: "the robot".into(), step }) };
+        }
+        if let Some(i) = end.objects.iter().position(|p| !ws.contains(p.x, p.y)) {
+            let body = format!("object '{}'", self.scene.objects[i].name);
+            return Propagation { push_steps: action.push_steps, settle_steps: settle, outcome: Err(InvalidAction::LeftWorkspace { body, step }) };
+        }
+        Propagation { push_steps: action.push_steps, settle_steps: settle, outcome: Ok(end) }
+    }
+
+    fn robot_contact(&mut self, at: &RestState, robot: &Pose2) -> Contact {
+        self.counters.collision_queries += 1;
+        if !self.scene.workspace.contains(robot.x, robot.y) {
+            return Contact::OutsideWorkspace;
+        }
+        let mut qpos = at.qpos.clone();
+        self.scene.set_robot_pose(robot, &mut qpos);
+        let (m, d) = self.raw();
+        // SAFETY: valid pair; qpos has nq entries. Only position-dependent stages are run, and
+        // the next propagate restores the full state, so this leaves nothing behind.
+        unsafe {
+            std::ptr::copy_nonoverlapping(qpos.as_ptr(), (*d).qpos, qpos.len());
+            ffi::mj_kinematics(m, d);
+            ffi::mj_collision(m, d);
+        }
+        let dd = self.data.ffi();
+        // SAFETY: ncon valid contacts.
+        let contacts = unsafe { std::slice::from_raw_parts(dd.contact, dd.ncon as usize) };
+        let mut result = Contact::Free;
+        for c in contacts {
+            if c.exclude != 0 {
+                continue;
+            }
+            let (ra, rb) = (self.roles[c.geom[0] as usize], self.roles[c.geom[1] as usize]);
+            let other = match (ra, rb) {
+                (GeomRole::Robot, o) | (o, GeomRole::Robot) => o,
+                _ => continue,
+            };
+            match other {
+                GeomRole::Obstacle => {
+                    let g = if ra == GeomRole::Obstacle { c.geom[0] } else { c.geom[1] } as usize;
+                    return Contact::Obstacle(self.obstacle_label(g));
+                }
+                GeomRole::Object(i) => result = Contact::Object(i as usize),
+                _ => {}
+            }
+        }
+        result
+    }
+
+    fn timestep(&self) -> f64 {
+        self.data.model().ffi().opt.timestep
+    }
+}

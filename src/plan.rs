@@ -1,0 +1,209 @@
+//! The plan file (`nudge-plan/1`, guide part 2): reading, writing and replaying.
+
+use crate::geometry::Pose2;
+use crate::physics::{Action, MujocoPropagator, PhysicsOverrides, Propagator, RestState};
+use crate::scene::LoadedScene;
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+pub const FORMAT: &str = "nudge-plan/1";
+
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlanError {
+    #[error("{path}: cannot read the plan: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: not a nudge-plan/1 file: {message}")]
+    Parse { path: PathBuf, message: String },
+    #[error("{path}: format is '{found}', this nudge reads only '{FORMAT}'")]
+    Format { path: PathBuf, found: String },
+    #[error("{path}: the scene {scene} changed since the plan was made (sha256 {found}, plan says {expected})")]
+    SceneChanged { path: PathBuf, scene: PathBuf, expected: String, found: String },
+    #[error("{path}: {message}")]
+    Inconsistent { path: PathBuf, message: String },
+    #[error("{path}: cannot write the plan: {source}")]
+    Write { path: PathBuf, source: std::io::Error },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActionKind {
+    Transit,
+    Transfer,
+    Random,
+}
+
+/// One action of a plan and the rest state it led to.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlanAction {
+    pub kind: ActionKind,
+    pub ctrl: [f64; 3],
+    pub push_steps: u32,
+    pub settle_steps: u32,
+    pub qpos: Vec<f64>,
+    pub robot: Pose2,
+    pub objects: BTreeMap<String, Pose2>,
+}
+
+/// A nudge-plan/1 file. `stats` is free-form (each planner writes what it measured).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    pub format: String,
+    pub scene: PathBuf,
+    pub scene_sha256: String,
+    pub mujoco_version: String,
+    pub physics_overrides: PhysicsOverrides,
+    pub timestep: f64,
+    pub algorithm: String,
+    pub guidance: String,
+    pub seed: u64,
+    pub solved: bool,
+    pub stats: serde_json::Value,
+    pub start_qpos: Vec<f64>,
+    pub actions: Vec<PlanAction>,
+}
+
+/// sha256 of a file's bytes, lower-case hex.
+pub fn sha256_file(path: &Path) -> std::io::Result<String> {
+    let bytes = std::fs::read(path)?;
+    Ok(Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect())
+}
+
+/// The version string of the linked MuJoCo library.
+pub fn mujoco_version() -> String {
+    // SAFETY: MuJoCo returns a static NUL-terminated string.
+    unsafe { std::ffi::CStr::from_ptr(mujoco_rs::mujoco_c::mj_versionString()) }.to_string_lossy().into_owned()
+}
+
+impl PlanAction {
+    pub fn new(kind: ActionKind, action: &Action, settle_steps: u32, end: &RestState, names: &[String]) -> Self {
+        PlanAction {
+            kind,
+            ctrl: action.ctrl,
+            push_steps: action.push_steps,
+            settle_steps,
+            qpos: end.qpos.clone(),
+            robot: end.robot,
+            objects: names.iter().cloned().zip(end.objects.iter().copied()).collect(),
+        }
+    }
+}
+
+impl Plan {
+    /// Reads a plan file.
+    ///
+    /// # Errors
+    /// Unreadable file, malformed JSON, or another format version.
+    pub fn read(path: &Path) -> Result<Plan, PlanError> {
+        let text = std::fs::read_to_string(path).map_err(|source| PlanError::Io { path: path.into(), source })?;
+        let value: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| PlanError::Parse { path: path.into(), message: e.to_string() })?;
+        if let Some(f) = value.get("format").and_then(|f| f.as_str()) {
+            if f != FORMAT {
+                return Err(PlanError::Format { path: path.into(), found: f.to_string() });
+            }
+        }
+        let plan: Plan = serde_json::from_value(value).map_err(|e| PlanError::Parse { path: path.into(), message: e.to_string() })?;
+        Ok(plan)
+    }
+
+    /// Writes the plan as pretty JSON (atomically: a temporary file renamed into place).
+    ///
+    /// # Errors
+    /// The file cannot be written.
+    pub fn write(&self, path: &Path) -> Result<(), PlanError> {
+        let text = serde_json::to_string_pretty(self).expect("plans serialise");
+        let tmp = path.with_extension("json.partial");
+        let werr = |source| PlanError::Write { path: path.into(), source };
+        std::fs::write(&tmp, text + "\n").map_err(werr)?;
+        std::fs::rename(&tmp, path).map_err(|source| PlanError::Write { path: path.into(), source })
+    }
+
+    /// The scene file the plan refers to: as written if absolute or if it exists relative to
+    /// the current folder, else relative to the plan's folder.
+    pub fn resolve_scene(&self, plan_path: &Path) -> PathBuf {
+        if self.scene.is_absolute() || self.scene.exists() {
+            return self.scene.clone();
+        }
+        plan_path.parent().map(|d| d.join(&self.scene)).unwrap_or_else(|| self.scene.clone())
+    }
+
+    /// Checks that the scene file is the one the plan was made in.
+    pub fn check_scene(&self, plan_path: &Path, scene_path: &Path) -> Result<(), PlanError> {
+        let found = sha256_file(scene_path).map_err(|source| PlanError::Io { path: scene_path.into(), source })?;
+        if found != self.scene_sha256 {
+            return Err(PlanError::SceneChanged { path: plan_path.into(), scene: scene_path.into(), expected: self.scene_sha256.clone(), found });
+        }
+        Ok(())
+    }
+}
+
+/// How one action replayed.
+#[derive(Clone, Debug, Serialize)]
+pub struct ReplayedAction {
+    pub index: usize,
+    pub kind: ActionKind,
+    pub max_qpos_deviation: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ReplayReport {
+    pub actions: Vec<ReplayedAction>,
+    pub max_qpos_deviation: f64,
+    /// Every target in its goal at the end.
+    pub solved: bool,
+    pub final_robot: Pose2,
+    pub final_objects: Vec<Pose2>,
+}
+
+/// Re-simulates a plan exactly as any MuJoCo client following guide part 2 would: reset, set
+/// `start_qpos` with zero velocity, `mj_forward`, then per action `push_steps` steps with `ctrl`
+/// and `settle_steps` steps with zero control (no rest detection, no validity checks).
+///
+/// # Errors
+/// A plan whose vectors do not fit the scene's model.
+pub fn replay(plan: &Plan, plan_path: &Path, loaded: &LoadedScene) -> Result<ReplayReport, PlanError> {
+    let scene = &loaded.scene;
+    let bad = |message: String| PlanError::Inconsistent { path: plan_path.into(), message };
+    if plan.start_qpos.len() != scene.nq {
+        return Err(bad(format!("start_qpos has {} entries, the scene's model has nq = {}", plan.start_qpos.len(), scene.nq)));
+    }
+    if let Some(i) = plan.start_qpos.iter().position(|x| !x.is_finite()) {
+        return Err(bad(format!("start_qpos[{i}] is not finite")));
+    }
+    let mut sim = MujocoPropagator::new(loaded, Default::default());
+    let mut state = sim.start_state(&plan.start_qpos);
+    let mut report = Vec::new();
+    let mut max_dev: f64 = 0.0;
+    for (i, a) in plan.actions.iter().enumerate() {
+        if a.qpos.len() != scene.nq {
+            return Err(bad(format!("actions[{i}].qpos has {} entries, the scene's model has nq = {}", a.qpos.len(), scene.nq)));
+        }
+        if a.ctrl.iter().any(|c| !c.is_finite()) {
+            return Err(bad(format!("actions[{i}].ctrl is not finite")));
+        }
+        state = sim.run_open_loop(&state, a.ctrl, a.push_steps, a.settle_steps);
+        let dev = state.qpos.iter().zip(&a.qpos).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        let dev = if dev.is_nan() { f64::INFINITY } else { dev };
+        max_dev = max_dev.max(dev);
+        report.push(ReplayedAction { index: i, kind: a.kind, max_qpos_deviation: dev });
+    }
+    let _ = sim.timestep();
+    Ok(ReplayReport {
+        actions: report,
+        max_qpos_deviation: max_dev,
+        solved: scene.is_goal(&state.objects),
+        final_robot: state.robot,
+        final_objects: state.objects,
+    })
+}
+
+/// Objects moved by more than this between two rest states make an action a transfer (m, rad).
+pub const MOVED_TOLERANCE: f64 = 1e-3;
+
+/// True when any object moved by more than [`MOVED_TOLERANCE`] in position or yaw.
+pub fn objects_moved(before: &[Pose2], after: &[Pose2]) -> bool {
+    before.iter().zip(after).any(|(a, b)| a.position_distance(b) > MOVED_TOLERANCE || crate::geometry::wrap_angle(a.yaw - b.yaw).abs() > MOVED_TOLERANCE)
+}

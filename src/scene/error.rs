@@ -1,0 +1,26 @@
+use std::path::PathBuf;
+
+/// Why a scene could not be loaded. Every variant names the file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SceneError {
+    #[error("{path}: cannot read the scene: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: the path is not valid UTF-8 or contains a NUL byte")]
+    BadPath { path: PathBuf },
+    /// MuJoCo's own compiler refused the MJCF.
+    #[error("{path}: MuJoCo cannot compile the scene: {message}")]
+    Compile { path: PathBuf, message: String },
+    /// MuJoCo compiled the MJCF but warned (for example about a NaN in an attribute).
+    #[error("{path}: MuJoCo warns while compiling the scene: {message}")]
+    CompileWarning { path: PathBuf, message: String },
+    /// A nudge scene convention (README "Scene conventions") is broken.
+    #[error("{path}: {element}: {rule}")]
+    Convention { path: PathBuf, element: String, rule: String },
+}
+
+impl SceneError {
+    pub(crate) fn convention(path: &std::path::Path, element: impl Into<String>, rule: impl Into<String>) -> Self {
+        SceneError::Convention { path: path.to_path_buf(), element: element.into(), rule: rule.into() }
+    }
+}

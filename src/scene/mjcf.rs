@@ -1,0 +1,162 @@
+//! Compiling an MJCF file with MuJoCo and reading the compiled model's arrays.
+
+use super::SceneError;
+use mujoco_rs::mujoco_c as ffi;
+use mujoco_rs::prelude::MjModel;
+use std::ffi::{CStr, CString};
+use std::path::Path;
+
+/// Compiles `path`, turning MuJoCo's compile errors and warnings into [`SceneError`]s.
+///
+/// mujoco-rs's loader drops the warning text that MuJoCo leaves in its error buffer when the
+/// model still compiles, so the XML is first compiled here through the C API to see it, then
+/// loaded through mujoco-rs (a few milliseconds twice, once per scene).
+pub fn compile(path: &Path) -> Result<MjModel, SceneError> {
+    let text = path.to_str().ok_or_else(|| SceneError::BadPath { path: path.into() })?;
+    let c_path = CString::new(text).map_err(|_| SceneError::BadPath { path: path.into() })?;
+    std::fs::metadata(path).map_err(|source| SceneError::Io { path: path.into(), source })?;
+    let mut buffer = vec![0 as std::os::raw::c_char; 4096];
+    // SAFETY: c_path is NUL-terminated, the buffer outlives the call and its length is passed.
+    let raw = unsafe { ffi::mj_loadXML(c_path.as_ptr(), std::ptr::null(), buffer.as_mut_ptr(), buffer.len() as i32) };
+    // SAFETY: MuJoCo NUL-terminates what it writes; the buffer starts zeroed.
+    let message = unsafe { CStr::from_ptr(buffer.as_ptr()) }.to_string_lossy().trim().to_string();
+    if raw.is_null() {
+        return Err(SceneError::Compile { path: path.into(), message });
+    }
+    // SAFETY: raw came from mj_loadXML and is not used after this.
+    unsafe { ffi::mj_deleteModel(raw) };
+    if !message.is_empty() {
+        return Err(SceneError::CompileWarning { path: path.into(), message });
+    }
+    MjModel::from_xml(path).map_err(|e| SceneError::Compile { path: path.into(), message: e.to_string() })
+}
+
+/// Read-only views of the compiled model's arrays.
+pub struct ModelView<'a> {
+    pub m: &'a ffi::mjModel,
+}
+
+macro_rules! array {
+    ($name:ident, $field:ident, $ty:ty, $count:ident, $stride:expr) => {
+        pub fn $name(&self, i: usize) -> &'a [$ty] {
+            assert!(i < self.m.$count as usize, concat!(stringify!($name), " index out of range"));
+            // SAFETY: MuJoCo allocates $count * stride entries for this array.
+            unsafe { std::slice::from_raw_parts(self.m.$field.add(i * $stride), $stride) }
+        }
+    };
+}
+
+impl<'a> ModelView<'a> {
+    pub fn new(model: &'a MjModel) -> Self {
+        ModelView { m: model.ffi() }
+    }
+    pub fn nbody(&self) -> usize {
+        self.m.nbody as usize
+    }
+    pub fn ngeom(&self) -> usize {
+        self.m.ngeom as usize
+    }
+    pub fn nsite(&self) -> usize {
+        self.m.nsite as usize
+    }
+    pub fn nu(&self) -> usize {
+        self.m.nu as usize
+    }
+    pub fn nkey(&self) -> usize {
+        self.m.nkey as usize
+    }
+    pub fn npair(&self) -> usize {
+        self.m.npair as usize
+    }
+    array!(body_parent, body_parentid, i32, nbody, 1);
+    array!(body_root, body_rootid, i32, nbody, 1);
+    array!(body_jntnum, body_jntnum, i32, nbody, 1);
+    array!(body_jntadr, body_jntadr, i32, nbody, 1);
+    array!(body_pos, body_pos, f64, nbody, 3);
+    array!(body_quat, body_quat, f64, nbody, 4);
+    array!(body_subtreemass, body_subtreemass, f64, nbody, 1);
+    array!(jnt_type, jnt_type, i32, njnt, 1);
+    array!(jnt_axis, jnt_axis, f64, njnt, 3);
+    array!(jnt_pos, jnt_pos, f64, njnt, 3);
+    array!(jnt_qposadr, jnt_qposadr, i32, njnt, 1);
+    array!(jnt_dofadr, jnt_dofadr, i32, njnt, 1);
+    array!(geom_type, geom_type, i32, ngeom, 1);
+    array!(geom_body, geom_bodyid, i32, ngeom, 1);
+    array!(geom_contype, geom_contype, i32, ngeom, 1);
+    array!(geom_conaffinity, geom_conaffinity, i32, ngeom, 1);
+    array!(geom_condim, geom_condim, i32, ngeom, 1);
+    array!(geom_priority, geom_priority, i32, ngeom, 1);
+    array!(geom_size, geom_size, f64, ngeom, 3);
+    array!(geom_pos, geom_pos, f64, ngeom, 3);
+    array!(geom_quat, geom_quat, f64, ngeom, 4);
+    array!(geom_aabb, geom_aabb, f64, ngeom, 6);
+    array!(geom_friction, geom_friction, f64, ngeom, 3);
+    array!(site_type, site_type, i32, nsite, 1);
+    array!(site_body, site_bodyid, i32, nsite, 1);
+    array!(site_size, site_size, f64, nsite, 3);
+    array!(site_pos, site_pos, f64, nsite, 3);
+    array!(site_quat, site_quat, f64, nsite, 4);
+    array!(actuator_trntype, actuator_trntype, i32, nu, 1);
+    array!(actuator_trnid, actuator_trnid, i32, nu, 2);
+    array!(actuator_gainprm, actuator_gainprm, f64, nu, ffi::mjNGAIN as usize);
+    array!(actuator_biasprm, actuator_biasprm, f64, nu, ffi::mjNBIAS as usize);
+    array!(actuator_ctrllimited, actuator_ctrllimited, bool, nu, 1);
+    array!(actuator_ctrlrange, actuator_ctrlrange, f64, nu, 2);
+    array!(pair_geom1, pair_geom1, i32, npair, 1);
+    array!(pair_geom2, pair_geom2, i32, npair, 1);
+    array!(pair_friction, pair_friction, f64, npair, 5);
+    array!(pair_dim, pair_dim, i32, npair, 1);
+
+    pub fn key_qpos(&self, k: usize) -> &'a [f64] {
+        let nq = self.m.nq as usize;
+        assert!(k < self.nkey());
+        // SAFETY: nkey * nq entries.
+        unsafe { std::slice::from_raw_parts(self.m.key_qpos.add(k * nq), nq) }
+    }
+    pub fn key_qvel(&self, k: usize) -> &'a [f64] {
+        let nv = self.m.nv as usize;
+        assert!(k < self.nkey());
+        // SAFETY: nkey * nv entries.
+        unsafe { std::slice::from_raw_parts(self.m.key_qvel.add(k * nv), nv) }
+    }
+    pub fn qpos0(&self) -> &'a [f64] {
+        // SAFETY: nq entries.
+        unsafe { std::slice::from_raw_parts(self.m.qpos0, self.m.nq as usize) }
+    }
+
+    fn name_at(&self, adr: *mut i32, i: usize) -> String {
+        // SAFETY: adr arrays index into the NUL-separated `names` buffer.
+        unsafe {
+            let start = *adr.add(i) as usize;
+            CStr::from_ptr(self.m.names.add(start)).to_string_lossy().into_owned()
+        }
+    }
+    pub fn body_name(&self, i: usize) -> String {
+        self.name_at(self.m.name_bodyadr, i)
+    }
+    pub fn jnt_name(&self, i: usize) -> String {
+        self.name_at(self.m.name_jntadr, i)
+    }
+    pub fn geom_name(&self, i: usize) -> String {
+        self.name_at(self.m.name_geomadr, i)
+    }
+    pub fn site_name(&self, i: usize) -> String {
+        self.name_at(self.m.name_siteadr, i)
+    }
+    pub fn actuator_name(&self, i: usize) -> String {
+        self.name_at(self.m.name_actuatoradr, i)
+    }
+    pub fn key_name(&self, i: usize) -> String {
+        self.name_at(self.m.name_keyadr, i)
+    }
+
+    /// A readable label for a geom: its name, or `geom #i` when it has none.
+    pub fn geom_label(&self, i: usize) -> String {
+        let n = self.geom_name(i);
+        if n.is_empty() {
+            format!("geom #{i}")
+        } else {
+            format!("geom '{n}'")
+        }
+    }
+}

@@ -1,0 +1,597 @@
+//! MJCF scene -> [`Scene`]: robot, movable objects and their physical properties, static
+//! obstacles, goals, workspace and start state, per the nudge scene conventions (version 1).
+
+mod error;
+pub mod mjcf;
+mod region;
+
+pub use error::SceneError;
+pub use region::Region;
+
+use crate::geometry::{yaw_of_quat, Pose2};
+use mjcf::ModelView;
+use mujoco_rs::mujoco_c as ffi;
+use mujoco_rs::prelude::MjModel;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+const JNT_FREE: i32 = ffi::mjtJoint::mjJNT_FREE as i32;
+const JNT_SLIDE: i32 = ffi::mjtJoint::mjJNT_SLIDE as i32;
+const JNT_HINGE: i32 = ffi::mjtJoint::mjJNT_HINGE as i32;
+const GEOM_PLANE: i32 = ffi::mjtGeom::mjGEOM_PLANE as i32;
+const GEOM_SPHERE: i32 = ffi::mjtGeom::mjGEOM_SPHERE as i32;
+const GEOM_CYLINDER: i32 = ffi::mjtGeom::mjGEOM_CYLINDER as i32;
+const GEOM_BOX: i32 = ffi::mjtGeom::mjGEOM_BOX as i32;
+const GEOM_CAPSULE: i32 = ffi::mjtGeom::mjGEOM_CAPSULE as i32;
+const TRN_JOINT: i32 = ffi::mjtTrn::mjTRN_JOINT as i32;
+
+/// The robot: body `robot` with joints `robot_x`, `robot_y`, `robot_yaw` and velocity actuators.
+#[derive(Clone, Debug, Serialize)]
+pub struct Robot {
+    pub body: usize,
+    /// qpos addresses of robot_x, robot_y, robot_yaw.
+    pub qpos: [usize; 3],
+    /// dof addresses of robot_x, robot_y, robot_yaw.
+    pub dof: [usize; 3],
+    /// Actuator (and ctrl) indices of robot_vx, robot_vy, robot_vyaw.
+    pub actuators: [usize; 3],
+    /// Velocity limits from the actuators' ctrlrange: (min, max) for vx, vy, vyaw.
+    pub velocity_limits: [[f64; 2]; 3],
+    /// Position of the body frame at zero joint values (the body's `pos` in the MJCF).
+    pub origin: [f64; 3],
+    pub geoms: Vec<usize>,
+    /// Half-extents (x, y) of the bounding box of the robot's collision geoms in its frame.
+    pub half_extents: [f64; 2],
+    /// Centre (x, y) of that bounding box in the robot frame.
+    pub bbox_center: [f64; 2],
+}
+
+/// How a movable object is jointed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObjectJoints {
+    /// One free joint: qpos is (x, y, z, qw, qx, qy, qz).
+    Free,
+    /// Slide x, y, z and hinge z.
+    Planar,
+}
+
+/// Approximate shape class of an object, from its collision geoms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShapeKind {
+    Box,
+    Cylinder,
+    Sphere,
+    Other,
+}
+
+/// The physical properties the learned models are conditioned on (nu_o in the paper).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PhysicalProperties {
+    /// Mass of the object's subtree, kg.
+    pub mass: f64,
+    /// Sliding friction coefficient of the object-floor contact as MuJoCo resolves it
+    /// (explicit pair, else the higher-priority geom's, else the larger of the two).
+    pub friction: f64,
+    /// Half-extents (x, y) of the bounding box of the collision geoms in the body frame, m.
+    pub half_extents: [f64; 2],
+    pub shape: ShapeKind,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Object {
+    pub name: String,
+    pub body: usize,
+    pub joints: ObjectJoints,
+    /// First qpos address and number of qpos entries (7 for both joint kinds... see `joints`).
+    pub qpos_adr: usize,
+    pub nq: usize,
+    pub dof_adr: usize,
+    pub nv: usize,
+    pub geoms: Vec<usize>,
+    /// For planar joints: the body's `pos` (x, y) and yaw at zero joint values.
+    pub origin: [f64; 2],
+    pub yaw0: f64,
+    pub properties: PhysicalProperties,
+    /// The goal region, if the object is a target.
+    pub goal: Option<Region>,
+}
+
+impl Object {
+    pub fn is_target(&self) -> bool {
+        self.goal.is_some()
+    }
+
+    /// The planning pose (x, y, yaw of the body frame) for a full qpos vector.
+    pub fn pose_from_qpos(&self, qpos: &[f64]) -> Pose2 {
+        match self.joints {
+            ObjectJoints::Free => {
+                let p = &qpos[self.qpos_adr..self.qpos_adr + 7];
+                Pose2::new(p[0], p[1], yaw_of_quat(&p[3..7]))
+            }
+            ObjectJoints::Planar => {
+                let p = &qpos[self.qpos_adr..self.qpos_adr + 4];
+                Pose2::new(self.origin[0] + p[0], self.origin[1] + p[1], crate::geometry::wrap_angle(self.yaw0 + p[3]))
+            }
+        }
+    }
+
+    /// Writes a planning pose into qpos, keeping the height (and, for a free joint, turning the
+    /// body about world z only).
+    pub fn set_pose_in_qpos(&self, pose: &Pose2, qpos: &mut [f64]) {
+        match self.joints {
+            ObjectJoints::Free => {
+                let p = &mut qpos[self.qpos_adr..self.qpos_adr + 7];
+                p[0] = pose.x;
+                p[1] = pose.y;
+                let h = pose.yaw / 2.0;
+                p[3] = h.cos();
+                p[4] = 0.0;
+                p[5] = 0.0;
+                p[6] = h.sin();
+            }
+            ObjectJoints::Planar => {
+                let p = &mut qpos[self.qpos_adr..self.qpos_adr + 4];
+                p[0] = pose.x - self.origin[0];
+                p[1] = pose.y - self.origin[1];
+                p[3] = crate::geometry::wrap_angle(pose.yaw - self.yaw0);
+            }
+        }
+    }
+}
+
+/// A static obstacle: a colliding non-plane geom that belongs to no robot or object.
+#[derive(Clone, Debug, Serialize)]
+pub struct Obstacle {
+    pub geom: usize,
+    pub name: String,
+    /// MuJoCo geom type name (box, cylinder, sphere, capsule, ...).
+    pub kind: String,
+    /// World pose of the geom frame at the start (static, so always).
+    pub pose: Pose2,
+    /// MuJoCo geom size.
+    pub size: [f64; 3],
+}
+
+/// Everything the planner knows about a problem, read from one MJCF file.
+#[derive(Clone, Debug, Serialize)]
+pub struct Scene {
+    pub path: PathBuf,
+    pub model_name: String,
+    pub timestep: f64,
+    pub robot: Robot,
+    pub objects: Vec<Object>,
+    pub obstacles: Vec<Obstacle>,
+    /// Plane geoms (the floor).
+    pub floors: Vec<usize>,
+    pub workspace: Region,
+    /// Where the start came from: `keyframe 'start'` or `qpos0`.
+    pub start_source: String,
+    pub start_qpos: Vec<f64>,
+    pub start_robot: Pose2,
+    pub start_objects: Vec<Pose2>,
+    pub nq: usize,
+    pub nv: usize,
+    pub nu: usize,
+}
+
+impl Scene {
+    pub fn robot_pose(&self, qpos: &[f64]) -> Pose2 {
+        robot_pose_from_qpos(self.robot.qpos, [self.robot.origin[0], self.robot.origin[1]], qpos)
+    }
+    pub fn set_robot_pose(&self, pose: &Pose2, qpos: &mut [f64]) {
+        qpos[self.robot.qpos[0]] = pose.x - self.robot.origin[0];
+        qpos[self.robot.qpos[1]] = pose.y - self.robot.origin[1];
+        qpos[self.robot.qpos[2]] = pose.yaw;
+    }
+    pub fn object_poses(&self, qpos: &[f64]) -> Vec<Pose2> {
+        self.objects.iter().map(|o| o.pose_from_qpos(qpos)).collect()
+    }
+    /// True when every target's position lies in its goal region.
+    pub fn is_goal(&self, objects: &[Pose2]) -> bool {
+        self.targets().all(|(i, o)| o.goal.map_or(true, |g| g.contains(objects[i].x, objects[i].y)))
+    }
+    /// Sum over targets of the distance from the object's position to its goal region.
+    pub fn goal_distance(&self, objects: &[Pose2]) -> f64 {
+        self.targets().map(|(i, o)| o.goal.map_or(0.0, |g| g.distance(objects[i].x, objects[i].y))).sum()
+    }
+    pub fn targets(&self) -> impl Iterator<Item = (usize, &Object)> {
+        self.objects.iter().enumerate().filter(|(_, o)| o.is_target())
+    }
+    pub fn object_index(&self, name: &str) -> Option<usize> {
+        self.objects.iter().position(|o| o.name == name)
+    }
+}
+
+/// A compiled scene: the MuJoCo model (shared read-only) and what was read from it.
+#[derive(Clone)]
+pub struct LoadedScene {
+    pub model: Arc<MjModel>,
+    pub scene: Arc<Scene>,
+}
+
+/// Compiles and checks a scene file.
+///
+/// # Errors
+/// [`SceneError`] for an unreadable file, a MuJoCo compile error or warning, or any broken
+/// convention (each naming the element and the rule).
+pub fn load(path: &Path) -> Result<LoadedScene, SceneError> {
+    let model = mjcf::compile(path)?;
+    let scene = read_scene(path, &model)?;
+    Ok(LoadedScene { model: Arc::new(model), scene: Arc::new(scene) })
+}
+
+/// Reads the conventions out of an already compiled model (which may carry physics overrides).
+pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
+    let v = ModelView::new(model);
+    let err = |element: String, rule: &str| SceneError::convention(path, element, rule);
+
+    // --- robot ---
+    let robot_body = (1..v.nbody())
+        .find(|&b| v.body_name(b) == "robot")
+        .ok_or_else(|| err("worldbody".into(), "there is no body named 'robot' (nudge scene v1 needs one)"))?;
+    if v.body_parent(robot_body)[0] != 0 {
+        return Err(err("body 'robot'".into(), "must be a direct child of worldbody"));
+    }
+    let q = v.body_quat(robot_body);
+    if (q[0] - 1.0).abs() > 1e-9 || q[1].abs() > 1e-9 || q[2].abs() > 1e-9 || q[3].abs() > 1e-9 {
+        return Err(err(
+            "body 'robot'".into(),
+            "must carry no rotation of its own (its joint axes are the world axes; give a start yaw in the 'start' keyframe)",
+        ));
+    }
+    let (jadr, jnum) = (v.body_jntadr(robot_body)[0] as usize, v.body_jntnum(robot_body)[0] as usize);
+    let expected = [("robot_x", JNT_SLIDE, [1.0, 0.0, 0.0]), ("robot_y", JNT_SLIDE, [0.0, 1.0, 0.0]), ("robot_yaw", JNT_HINGE, [0.0, 0.0, 1.0])];
+    let names: Vec<String> = (jadr..jadr + jnum).map(|j| v.jnt_name(j)).collect();
+    if jnum != 3 || names.iter().zip(expected.iter()).any(|(n, e)| n != e.0) {
+        return Err(err(
+            "body 'robot'".into(),
+            &format!("must have exactly the joints robot_x, robot_y, robot_yaw in this order (found: {})", names.join(", ")),
+        ));
+    }
+    let mut robot_qpos = [0usize; 3];
+    let mut robot_dof = [0usize; 3];
+    for (k, (name, kind, axis)) in expected.iter().enumerate() {
+        let j = jadr + k;
+        let a = v.jnt_axis(j);
+        if v.jnt_type(j)[0] != *kind || (0..3).any(|i| (a[i] - axis[i]).abs() > 1e-9) {
+            let what = if *kind == JNT_SLIDE { "slide" } else { "hinge" };
+            return Err(err(format!("joint '{name}'"), &format!("must be a {what} joint with axis {} {} {}", axis[0], axis[1], axis[2])));
+        }
+        if *kind == JNT_HINGE && v.jnt_pos(j).iter().any(|p| p.abs() > 1e-9) {
+            return Err(err(format!("joint '{name}'"), "must turn about the body origin (pos 0 0 0)"));
+        }
+        robot_qpos[k] = v.jnt_qposadr(j)[0] as usize;
+        robot_dof[k] = v.jnt_dofadr(j)[0] as usize;
+    }
+    let mut actuators = [0usize; 3];
+    let mut limits = [[0.0; 2]; 3];
+    for (k, act_name) in ["robot_vx", "robot_vy", "robot_vyaw"].iter().enumerate() {
+        let a = (0..v.nu())
+            .find(|&a| v.actuator_name(a) == *act_name)
+            .ok_or_else(|| err("actuator".into(), &format!("there is no actuator named '{act_name}'")))?;
+        let joint = jadr + k;
+        if v.actuator_trntype(a)[0] != TRN_JOINT || v.actuator_trnid(a)[0] as usize != joint {
+            return Err(err(format!("actuator '{act_name}'"), &format!("must act on joint '{}'", expected[k].0)));
+        }
+        let kv = v.actuator_gainprm(a)[0];
+        let bias = v.actuator_biasprm(a);
+        if !(kv > 0.0) || bias[1] != 0.0 || (bias[2] + kv).abs() > 1e-12 * kv.max(1.0) {
+            return Err(err(format!("actuator '{act_name}'"), "must be a velocity actuator (<velocity kv=...>)"));
+        }
+        if !v.actuator_ctrllimited(a)[0] {
+            return Err(err(format!("actuator '{act_name}'"), "needs a ctrlrange: it is the robot's velocity limit"));
+        }
+        let r = v.actuator_ctrlrange(a);
+        if !(r[0] < 0.0 && r[1] > 0.0) {
+            return Err(err(format!("actuator '{act_name}'"), "ctrlrange must contain 0 (it is a velocity range)"));
+        }
+        actuators[k] = a;
+        limits[k] = [r[0], r[1]];
+    }
+    // A plan's `ctrl` is the model's whole control vector: replaying clients set it as is.
+    if v.nu() != 3 || actuators != [0, 1, 2] {
+        return Err(err(
+            "actuator".into(),
+            "the model's actuators must be exactly robot_vx, robot_vy, robot_vyaw in this order (a plan's ctrl is the whole control vector)",
+        ));
+    }
+
+    // --- geoms: robot, objects, floors, obstacles ---
+    let colliding = |g: usize| v.geom_contype(g)[0] != 0 || v.geom_conaffinity(g)[0] != 0;
+    let root_of_geom = |g: usize| v.body_root(v.geom_body(g)[0] as usize)[0] as usize;
+    let subtree_has_joints = |root: usize| (0..v.nbody()).any(|b| v.body_root(b)[0] as usize == root && v.body_jntnum(b)[0] > 0);
+
+    let floors: Vec<usize> = (0..v.ngeom()).filter(|&g| v.geom_type(g)[0] == GEOM_PLANE).collect();
+    if floors.is_empty() {
+        return Err(err("worldbody".into(), "there is no plane geom (the floor)"));
+    }
+    let robot_geoms: Vec<usize> = (0..v.ngeom()).filter(|&g| root_of_geom(g) == robot_body && colliding(g)).collect();
+    if robot_geoms.is_empty() {
+        return Err(err("body 'robot'".into(), "has no colliding geom"));
+    }
+    for &g in &robot_geoms {
+        for &f in &floors {
+            if v.geom_contype(g)[0] & v.geom_conaffinity(f)[0] != 0 || v.geom_contype(f)[0] & v.geom_conaffinity(g)[0] != 0 {
+                return Err(err(
+                    v.geom_label(g),
+                    &format!("robot geoms must not collide with the floor {} (set contype/conaffinity so that neither's contype meets the other's conaffinity)", v.geom_label(f)),
+                ));
+            }
+        }
+    }
+    let (robot_center, robot_half) = bounding_box(&v, &robot_geoms, robot_body);
+
+    // --- objects ---
+    let mut objects = Vec::new();
+    for b in 1..v.nbody() {
+        if b == robot_body || v.body_parent(b)[0] != 0 || !subtree_has_joints(b) {
+            continue;
+        }
+        let name = v.body_name(b);
+        let element = if name.is_empty() { format!("body #{b}") } else { format!("body '{name}'") };
+        if name.is_empty() {
+            return Err(err(element, "a movable object needs a name (goals refer to it as goal_<name>)"));
+        }
+        if (0..v.nbody()).any(|c| c != b && v.body_root(c)[0] as usize == b && v.body_jntnum(c)[0] > 0) {
+            return Err(err(element, "joints are allowed only on the object's own body, not on its child bodies"));
+        }
+        let (jadr, jnum) = (v.body_jntadr(b)[0] as usize, v.body_jntnum(b)[0] as usize);
+        let joints = classify_object_joints(&v, jadr, jnum).map_err(|rule| err(element.clone(), &rule))?;
+        let geoms: Vec<usize> = (0..v.ngeom()).filter(|&g| root_of_geom(g) == b && colliding(g)).collect();
+        if geoms.is_empty() {
+            return Err(err(element, "a movable object needs at least one colliding geom"));
+        }
+        let (_, half) = bounding_box(&v, &geoms, b);
+        let friction = object_floor_friction(&v, &geoms, &floors);
+        let shape = match v.geom_type(geoms[0])[0] {
+            t if geoms.len() > 1 && geoms.iter().any(|&g| v.geom_type(g)[0] != t) => ShapeKind::Other,
+            GEOM_BOX => ShapeKind::Box,
+            GEOM_CYLINDER | GEOM_CAPSULE => ShapeKind::Cylinder,
+            GEOM_SPHERE => ShapeKind::Sphere,
+            _ => ShapeKind::Other,
+        };
+        let qpos_adr = v.jnt_qposadr(jadr)[0] as usize;
+        let dof_adr = v.jnt_dofadr(jadr)[0] as usize;
+        let (nq, nv) = match joints {
+            ObjectJoints::Free => (7, 6),
+            ObjectJoints::Planar => (4, 4),
+        };
+        objects.push(Object {
+            name,
+            body: b,
+            joints,
+            qpos_adr,
+            nq,
+            dof_adr,
+            nv,
+            geoms,
+            origin: [v.body_pos(b)[0], v.body_pos(b)[1]],
+            yaw0: yaw_of_quat(v.body_quat(b)),
+            properties: PhysicalProperties { mass: v.body_subtreemass(b)[0], friction, half_extents: half, shape },
+            goal: None,
+        });
+    }
+
+    // --- sites: workspace and goals ---
+    let mut workspace = None;
+    for s in 0..v.nsite() {
+        let name = v.site_name(s);
+        if name == "workspace" {
+            if v.site_body(s)[0] != 0 {
+                return Err(err("site 'workspace'".into(), "must be a site of worldbody"));
+            }
+            if v.site_type(s)[0] != GEOM_BOX {
+                return Err(err("site 'workspace'".into(), "must be a box site (its x-y rectangle bounds the workspace)"));
+            }
+            workspace = Some(site_region(&v, s));
+        } else if let Some(target) = name.strip_prefix("goal_") {
+            let element = format!("site '{name}'");
+            if v.site_body(s)[0] != 0 {
+                return Err(err(element, "goal sites must be sites of worldbody"));
+            }
+            let Some(o) = objects.iter_mut().find(|o| o.name == target) else {
+                return Err(err(element, &format!("names no movable object '{target}'")));
+            };
+            if o.goal.is_some() {
+                return Err(err(element, "a second goal for the same object"));
+            }
+            let t = v.site_type(s)[0];
+            if t != GEOM_BOX && t != GEOM_SPHERE && t != GEOM_CYLINDER {
+                return Err(err(element, "a goal site must be a sphere, cylinder (disc of radius size[0]) or box (rectangle)"));
+            }
+            o.goal = Some(site_region(&v, s));
+        }
+    }
+    let workspace = workspace.ok_or_else(|| err("worldbody".into(), "there is no box site named 'workspace'"))?;
+
+    // --- obstacles ---
+    let object_bodies: Vec<usize> = objects.iter().map(|o| o.body).collect();
+    let mut obstacles = Vec::new();
+    for g in 0..v.ngeom() {
+        let root = root_of_geom(g);
+        if v.geom_type(g)[0] == GEOM_PLANE || !colliding(g) || root == robot_body || object_bodies.contains(&root) {
+            continue;
+        }
+        let pose = static_geom_pose(&v, g);
+        obstacles.push(Obstacle {
+            geom: g,
+            name: v.geom_name(g),
+            kind: geom_type_name(v.geom_type(g)[0]).to_string(),
+            pose,
+            size: [v.geom_size(g)[0], v.geom_size(g)[1], v.geom_size(g)[2]],
+        });
+    }
+
+    // --- start ---
+    let (start_source, start_qpos) = match (0..v.nkey()).find(|&k| v.key_name(k) == "start") {
+        Some(k) => {
+            if v.key_qvel(k).iter().any(|&x| x != 0.0) {
+                return Err(err("keyframe 'start'".into(), "qvel must be zero: a start state is at rest"));
+            }
+            ("keyframe 'start'".to_string(), v.key_qpos(k).to_vec())
+        }
+        None => ("qpos0".to_string(), v.qpos0().to_vec()),
+    };
+    if let Some(i) = start_qpos.iter().position(|x| !x.is_finite()) {
+        return Err(err(start_source.clone(), &format!("qpos[{i}] is not finite ({})", start_qpos[i])));
+    }
+    let start_robot = robot_pose_from_qpos(robot_qpos, [v.body_pos(robot_body)[0], v.body_pos(robot_body)[1]], &start_qpos);
+    let start_objects = objects.iter().map(|o| o.pose_from_qpos(&start_qpos)).collect();
+
+    Ok(Scene {
+        path: path.to_path_buf(),
+        model_name: path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+        timestep: v.m.opt.timestep,
+        robot: Robot {
+            body: robot_body,
+            qpos: robot_qpos,
+            dof: robot_dof,
+            actuators,
+            velocity_limits: limits,
+            origin: [v.body_pos(robot_body)[0], v.body_pos(robot_body)[1], v.body_pos(robot_body)[2]],
+            geoms: robot_geoms,
+            half_extents: robot_half,
+            bbox_center: robot_center,
+        },
+        objects,
+        obstacles,
+        floors,
+        workspace,
+        start_source,
+        start_qpos,
+        start_robot,
+        start_objects,
+        nq: v.m.nq as usize,
+        nv: v.m.nv as usize,
+        nu: v.m.nu as usize,
+    })
+}
+
+fn classify_object_joints(v: &ModelView, jadr: usize, jnum: usize) -> Result<ObjectJoints, String> {
+    let rule = "joints must be one free joint, or slide x, slide y, slide z then hinge z (slide x/y + hinge z alone gets no normal force, so no floor friction)";
+    if jnum == 1 && v.jnt_type(jadr)[0] == JNT_FREE {
+        return Ok(ObjectJoints::Free);
+    }
+    if jnum != 4 {
+        return Err(rule.into());
+    }
+    let axes = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    for (k, axis) in axes.iter().enumerate() {
+        let a = v.jnt_axis(jadr + k);
+        if v.jnt_type(jadr + k)[0] != JNT_SLIDE || (0..3).any(|i| (a[i] - axis[i]).abs() > 1e-9) {
+            return Err(rule.into());
+        }
+    }
+    let a = v.jnt_axis(jadr + 3);
+    if v.jnt_type(jadr + 3)[0] != JNT_HINGE || a[0].abs() > 1e-9 || a[1].abs() > 1e-9 || (a[2] - 1.0).abs() > 1e-9 {
+        return Err(rule.into());
+    }
+    if v.jnt_pos(jadr + 3).iter().any(|p| p.abs() > 1e-9) {
+        return Err("the hinge z joint must turn about the body origin (pos 0 0 0)".into());
+    }
+    // The four joints must be consecutive in qpos for the planar pose read-out.
+    let q0 = v.jnt_qposadr(jadr)[0];
+    if (1..4).any(|k| v.jnt_qposadr(jadr + k)[0] != q0 + k as i32) {
+        return Err(rule.into());
+    }
+    Ok(ObjectJoints::Planar)
+}
+
+/// The world pose of the robot body frame for a qpos.
+pub fn robot_pose_from_qpos(qpos_adr: [usize; 3], origin: [f64; 2], qpos: &[f64]) -> Pose2 {
+    Pose2::new(origin[0] + qpos[qpos_adr[0]], origin[1] + qpos[qpos_adr[1]], crate::geometry::wrap_angle(qpos[qpos_adr[2]]))
+}
+
+
+/// Bounding box (centre, half-extents) in the body frame of `body` of the geoms' own boxes.
+fn bounding_box(v: &ModelView, geoms: &[usize], body: usize) -> ([f64; 2], [f64; 2]) {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for &g in geoms {
+        // Child bodies without joints are welded; their geoms' frames relative to `body` need
+        // the chain of body poses. Only geoms of `body` itself and welded children one level
+        // down are common; compose the chain generally.
+        let mut pose = local_geom_pose(v, g);
+        let mut b = v.geom_body(g)[0] as usize;
+        while b != body && b != 0 {
+            let bp = v.body_pos(b);
+            let frame = Pose2::new(bp[0], bp[1], yaw_of_quat(v.body_quat(b)));
+            pose = frame.compose(&pose);
+            b = v.body_parent(b)[0] as usize;
+        }
+        let aabb = v.geom_aabb(g);
+        let (c, h) = ([aabb[0], aabb[1]], [aabb[3], aabb[4]]);
+        for sx in [-1.0, 1.0] {
+            for sy in [-1.0, 1.0] {
+                let p = pose.compose(&Pose2::new(c[0] + sx * h[0], c[1] + sy * h[1], 0.0));
+                lo = [lo[0].min(p.x), lo[1].min(p.y)];
+                hi = [hi[0].max(p.x), hi[1].max(p.y)];
+            }
+        }
+    }
+    ([(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0], [(hi[0] - lo[0]) / 2.0, (hi[1] - lo[1]) / 2.0])
+}
+
+fn local_geom_pose(v: &ModelView, g: usize) -> Pose2 {
+    let p = v.geom_pos(g);
+    Pose2::new(p[0], p[1], yaw_of_quat(v.geom_quat(g)))
+}
+
+/// World pose of a geom that never moves (of worldbody or of a jointless body chain).
+fn static_geom_pose(v: &ModelView, g: usize) -> Pose2 {
+    let mut pose = local_geom_pose(v, g);
+    let mut b = v.geom_body(g)[0] as usize;
+    while b != 0 {
+        let bp = v.body_pos(b);
+        pose = Pose2::new(bp[0], bp[1], yaw_of_quat(v.body_quat(b))).compose(&pose);
+        b = v.body_parent(b)[0] as usize;
+    }
+    pose
+}
+
+fn site_region(v: &ModelView, s: usize) -> Region {
+    let p = v.site_pos(s);
+    let size = v.site_size(s);
+    if v.site_type(s)[0] == GEOM_BOX {
+        Region::Rect { frame: Pose2::new(p[0], p[1], yaw_of_quat(v.site_quat(s))), half: [size[0], size[1]] }
+    } else {
+        Region::Disc { center: [p[0], p[1]], radius: size[0] }
+    }
+}
+
+/// The sliding friction MuJoCo uses between the object's first geom and the floor.
+fn object_floor_friction(v: &ModelView, geoms: &[usize], floors: &[usize]) -> f64 {
+    let (g, f) = (geoms[0], floors[0]);
+    for p in 0..v.npair() {
+        let (a, b) = (v.pair_geom1(p)[0] as usize, v.pair_geom2(p)[0] as usize);
+        if (a == g && b == f) || (a == f && b == g) {
+            return v.pair_friction(p)[0];
+        }
+    }
+    let (pg, pf) = (v.geom_priority(g)[0], v.geom_priority(f)[0]);
+    if pg > pf {
+        v.geom_friction(g)[0]
+    } else if pf > pg {
+        v.geom_friction(f)[0]
+    } else {
+        v.geom_friction(g)[0].max(v.geom_friction(f)[0])
+    }
+}
+
+pub fn geom_type_name(t: i32) -> &'static str {
+    match t {
+        0 => "plane",
+        1 => "hfield",
+        2 => "sphere",
+        3 => "capsule",
+        4 => "ellipsoid",
+        5 => "cylinder",
+        6 => "box",
+        7 => "mesh",
+        8 => "sdf",
+        _ => "other",
+    }
+}
