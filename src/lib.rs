@@ -6,8 +6,11 @@
 
 pub mod error;
 pub mod geometry;
+pub mod guidance;
 pub mod physics;
 pub mod plan;
+pub mod planner;
+pub mod render;
 pub mod scene;
 
 pub use error::Error;

@@ -2,6 +2,7 @@
 
 mod inspect;
 mod physics_args;
+mod plan;
 mod replay;
 mod simulate;
 
@@ -28,6 +29,8 @@ pub enum Command {
     Inspect(inspect::InspectArgs),
     /// Propagate hand-given actions through MuJoCo and write them as a plan.
     Simulate(simulate::SimulateArgs),
+    /// Plan pushing actions that bring every target into its goal.
+    Plan(plan::PlanArgs),
     /// Re-simulate a plan and check that it reproduces (to 1e-9) and reaches every goal.
     Replay(replay::ReplayArgs),
 }
@@ -37,5 +40,6 @@ pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
         Command::Inspect(a) => inspect::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Replay(a) => replay::run(a),
+        Command::Plan(a) => plan::run(a),
     }
 }

@@ -45,6 +45,9 @@ pub struct Robot {
     pub half_extents: [f64; 2],
     /// Centre (x, y) of that bounding box in the robot frame.
     pub bbox_center: [f64; 2],
+    /// x (robot frame) of the pushing face: the front of the geoms that cross the robot's
+    /// centre line y = 0 (the palm of the gripper, the rim of the disk).
+    pub push_face: f64,
 }
 
 /// How a movable object is jointed.
@@ -323,6 +326,13 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
         }
     }
     let (robot_center, robot_half) = bounding_box(&v, &robot_geoms, robot_body);
+    let push_face = robot_geoms
+        .iter()
+        .map(|&g| bounding_box(&v, &[g], robot_body))
+        .filter(|(c, h)| c[1] - h[1] <= 0.0 && 0.0 <= c[1] + h[1])
+        .map(|(c, h)| c[0] + h[0])
+        .fold(f64::NAN, f64::max);
+    let push_face = if push_face.is_finite() { push_face } else { robot_center[0] + robot_half[0] };
 
     // --- objects ---
     let mut objects = Vec::new();
@@ -455,6 +465,7 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
             geoms: robot_geoms,
             half_extents: robot_half,
             bbox_center: robot_center,
+            push_face,
         },
         objects,
         obstacles,

@@ -1,0 +1,186 @@
+use super::{Outcome, PhysicsArgs};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use nudge::guidance::simple::{SimpleGenerator, SimplePolicy};
+use nudge::physics::MujocoPropagator;
+use nudge::plan::{self, Plan, PlanAction};
+use nudge::planner::{self, Algorithm, Guidance, PlannerParams, Progress};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+#[derive(Args, Debug)]
+pub struct PlanArgs {
+    /// The MJCF scene file.
+    pub scene: PathBuf,
+    /// slice-rrt (the paper's Algorithm 1), hybrid-rrt (King et al.) or rrt (naive).
+    #[arg(long, default_value = "slice-rrt")]
+    pub algorithm: Algorithm,
+    /// simple (hand-made generator and policy) or learned (ONNX models).
+    #[arg(long, default_value = "simple")]
+    pub guidance: String,
+    /// n_max: iterations of the outer loop (default 10000).
+    #[arg(long)]
+    pub iterations: Option<u64>,
+    /// Wall-clock limit in seconds, 0 for none (default 180).
+    #[arg(long)]
+    pub time_limit: Option<f64>,
+    /// The random seed; the same scene, flags and seed give the same plan.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// A TOML file of planner parameters (README, "Planner parameters").
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// One planner parameter, KEY=VALUE (repeatable; overrides --config).
+    #[arg(long = "param", value_name = "KEY=VALUE")]
+    pub params: Vec<String>,
+    /// Where to write the plan (written also when no solution is found).
+    #[arg(long, default_value = "plan.json")]
+    pub out: PathBuf,
+    /// No progress bar or messages (for scripts).
+    #[arg(long, short)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub physics: PhysicsArgs,
+}
+
+/// Reads --config and --param into validated parameters.
+pub fn planner_params(config: Option<&PathBuf>, params: &[String], iterations: Option<u64>, time_limit: Option<f64>) -> Result<PlannerParams, nudge::Error> {
+    let mut table: toml::Table = match config {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| nudge::Error::Io { path: path.clone(), message: format!("cannot read the config: {e}") })?;
+            text.parse().map_err(|e: toml::de::Error| nudge::Error::Io { path: path.clone(), message: format!("not a valid TOML config: {}", e.message()) })?
+        }
+        None => toml::Table::new(),
+    };
+    for p in params {
+        let (k, v) = p.split_once('=').ok_or_else(|| nudge::Error::Usage(format!("--param '{p}': expected KEY=VALUE")))?;
+        let value: toml::Value = format!("v = {}", v.trim())
+            .parse::<toml::Table>()
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .ok_or_else(|| nudge::Error::Usage(format!("--param '{p}': '{v}' is not a number or boolean")))?;
+        table.insert(k.trim().to_string(), value);
+    }
+    if let Some(n) = iterations {
+        table.insert("iterations".into(), toml::Value::Integer(n.min(i64::MAX as u64) as i64));
+    }
+    if let Some(t) = time_limit {
+        table.insert("time_limit_s".into(), toml::Value::Float(t));
+    }
+    let origin = config.map(|p| p.display().to_string()).unwrap_or_else(|| "--param".into());
+    let params: PlannerParams = table.try_into().map_err(|e: toml::de::Error| nudge::Error::Usage(format!("{origin}: {}", e.message())))?;
+    params.validate().map_err(|m| nudge::Error::Usage(format!("{origin}: {m}")))?;
+    Ok(params)
+}
+
+struct Bar {
+    bar: Option<ProgressBar>,
+    total: u64,
+}
+
+impl Progress for Bar {
+    fn iteration(&mut self, iteration: u64, nodes: usize, slices: usize, best: f64) {
+        if let Some(b) = &self.bar {
+            b.set_position(iteration.min(self.total));
+            b.set_message(format!("nodes {nodes}  slices {slices}  goal distance {best:.3} m"));
+        }
+    }
+    fn message(&mut self, text: &str) {
+        if let Some(b) = &self.bar {
+            b.println(text);
+        }
+    }
+}
+
+pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
+    let overrides = args.physics.overrides()?;
+    let settings = args.physics.settings()?;
+    let params = planner_params(args.config.as_ref(), &args.params, args.iterations, args.time_limit)?;
+    let loaded = nudge::open_scene(&args.scene, &overrides)?;
+    let scene = loaded.scene.clone();
+    if scene.targets().next().is_none() {
+        return Err(nudge::Error::Usage(format!("{}: no object has a goal (add a site goal_<object>), so there is nothing to plan", args.scene.display())));
+    }
+    let problems = super::inspect::start_problems(&loaded);
+    if let Some(p) = problems.first() {
+        return Err(nudge::Error::Usage(format!("{}: invalid start state: {p}", args.scene.display())));
+    }
+    let sha = plan::sha256_file(&args.scene).map_err(|e| nudge::Error::Io { path: args.scene.clone(), message: e.to_string() })?;
+    let mut generator = SimpleGenerator::new(scene.robot.push_face);
+    let mut policy = SimplePolicy;
+    let guidance = match args.guidance.as_str() {
+        "simple" => Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy },
+        "learned" => {
+            return Err(nudge::Error::Usage(format!(
+                "--guidance learned: no trained models are available for this robot yet (models/ holds none); use --guidance simple"
+            )))
+        }
+        other => return Err(nudge::Error::Usage(format!("--guidance '{other}': expected simple or learned"))),
+    };
+
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        // A second Ctrl-C while stopping falls through to the default (abort) only if the
+        // handler cannot be installed; the planner checks the flag every iteration.
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    let bar = if args.quiet {
+        None
+    } else {
+        let b = ProgressBar::new(params.iterations);
+        b.set_style(ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} it  {msg}").expect("valid template").progress_chars("=> "));
+        Some(b)
+    };
+    let mut progress = Bar { bar, total: params.iterations };
+    let mut sim = MujocoPropagator::new(&loaded, settings);
+    let guidance_name = guidance.name.clone();
+    let result = planner::plan(args.algorithm, &mut sim, guidance, &params, args.seed, &stop, &mut progress);
+    if let Some(b) = &progress.bar {
+        b.finish_and_clear();
+    }
+
+    let names: Vec<String> = scene.objects.iter().map(|o| o.name.clone()).collect();
+    let actions: Vec<PlanAction> = result.actions.iter().map(|s| PlanAction::new(s.kind, &s.action, s.settle_steps, &s.end, &names)).collect();
+    let mut stats = serde_json::to_value(&result.stats).expect("serialisable");
+    stats["params"] = serde_json::to_value(&params).expect("serialisable");
+    let plan = Plan {
+        format: plan::FORMAT.into(),
+        scene: args.scene.clone(),
+        scene_sha256: sha,
+        mujoco_version: plan::mujoco_version(),
+        physics_overrides: overrides,
+        timestep: scene.timestep,
+        algorithm: args.algorithm.name().into(),
+        guidance: guidance_name,
+        seed: args.seed,
+        solved: result.solved,
+        stats,
+        start_qpos: scene.start_qpos.clone(),
+        actions,
+    };
+    plan.write(&args.out)?;
+    let s = &result.stats;
+    if !args.quiet {
+        eprintln!(
+            "{} after {} iterations ({:?}): {} actions ({} before shortcutting), {} propagations, {} nodes, {} slices, {:.2} s (physics {:.0}%); wrote {}",
+            if result.solved { "solved" } else { "not solved" },
+            s.iterations,
+            s.stop_reason,
+            s.plan_actions,
+            s.plan_actions_before_shortcut,
+            s.propagations,
+            s.nodes,
+            s.slices,
+            s.planning_time_s,
+            100.0 * s.physics_time_s / s.planning_time_s.max(1e-12),
+            args.out.display()
+        );
+    }
+    Ok(if result.solved {
+        Outcome::Success
+    } else {
+        Outcome::Failure(format!("no solution within the budget ({:?}); wrote the closest approach to {}", s.stop_reason, args.out.display()))
+    })
+}

@@ -1,0 +1,289 @@
+//! What every planner shares: the propagator, guidance, random numbers, the tree, the
+//! extension step (EXTENDSTEP), STEER, random controls, slice sampling and statistics.
+
+use super::tree::{EdgeStep, Tree};
+use super::{PlannerParams, Stats};
+use crate::geometry::{wrap_angle, Pose2};
+use crate::guidance::{ActionLimits, Command, Generator, ObjectQuery, Policy};
+use crate::physics::{Action, Contact, MujocoPropagator, Propagator, RestState};
+use crate::plan::{objects_moved, ActionKind, MOVED_TOLERANCE};
+use crate::scene::Scene;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Why the search loop ended.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    #[default]
+    Solved,
+    Iterations,
+    TimeLimit,
+    Interrupted,
+}
+
+/// The generator and policy a search uses.
+pub struct Guidance<'g> {
+    pub name: String,
+    pub generator: &'g mut dyn Generator,
+    pub policy: &'g mut dyn Policy,
+}
+
+/// Progress reports from the search loop (the CLI draws a bar; tests ignore them).
+pub trait Progress {
+    fn iteration(&mut self, _iteration: u64, _nodes: usize, _slices: usize, _best_goal_distance: f64) {}
+    fn message(&mut self, _text: &str) {}
+}
+
+/// A no-op progress sink.
+pub struct Silent;
+impl Progress for Silent {}
+
+pub struct Search<'a> {
+    pub sim: &'a mut MujocoPropagator,
+    pub guidance: Guidance<'a>,
+    pub params: &'a PlannerParams,
+    pub scene: Arc<Scene>,
+    pub limits: ActionLimits,
+    pub rng: ChaCha8Rng,
+    pub tree: Tree,
+    pub stats: Stats,
+    pub solution: Option<usize>,
+    best: (f64, usize),
+    stop: &'a AtomicBool,
+    started: Instant,
+}
+
+impl<'a> Search<'a> {
+    pub fn new(sim: &'a mut MujocoPropagator, guidance: Guidance<'a>, params: &'a PlannerParams, seed: u64, stop: &'a AtomicBool) -> Self {
+        let scene = sim.scene().clone();
+        let root = sim.start_state(&scene.start_qpos);
+        let best = (scene.goal_distance(&root.objects), 0);
+        let solution = scene.is_goal(&root.objects).then_some(0);
+        let tree = Tree::new(root, MOVED_TOLERANCE, params.object_yaw_weight, params.robot_yaw_weight);
+        let limits = ActionLimits { velocity: scene.robot.velocity_limits, duration: [params.min_duration, params.max_duration] };
+        Search {
+            sim,
+            guidance,
+            params,
+            scene,
+            limits,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            tree,
+            stats: Stats::default(),
+            solution,
+            best,
+            stop,
+            started: Instant::now(),
+        }
+    }
+
+    pub fn timestep(&self) -> f64 {
+        self.sim.timestep()
+    }
+
+    /// Whether the loop must end before iteration `iteration` (0-based).
+    pub fn should_stop(&mut self, iteration: u64) -> bool {
+        let reason = if self.solution.is_some() {
+            Some(StopReason::Solved)
+        } else if self.stop.load(Ordering::Relaxed) {
+            Some(StopReason::Interrupted)
+        } else if iteration >= self.params.iterations {
+            Some(StopReason::Iterations)
+        } else if self.params.time_limit_s > 0.0 && self.started.elapsed().as_secs_f64() > self.params.time_limit_s {
+            Some(StopReason::TimeLimit)
+        } else {
+            None
+        };
+        match reason {
+            Some(r) => {
+                self.stats.stop_reason = r;
+                self.stats.iterations = iteration;
+                true
+            }
+            None => false,
+        }
+    }
+
+    pub fn report(&mut self, iteration: u64, progress: &mut dyn Progress) {
+        if iteration % 16 == 0 || self.solution.is_some() {
+            progress.iteration(iteration, self.tree.nodes.len(), self.tree.slices.len(), self.best.0);
+        }
+    }
+
+    pub fn found_at(&mut self, iteration: u64) {
+        if self.solution.is_some() && self.stats.first_solution_iteration.is_none() {
+            self.stats.first_solution_iteration = Some(iteration + 1);
+        }
+    }
+
+    /// The solution node, or the node closest to the goal.
+    pub fn result_node(&self) -> (bool, usize) {
+        match self.solution {
+            Some(n) => (true, n),
+            None => (false, self.best.1),
+        }
+    }
+
+    pub fn finish_stats(&mut self) {
+        let c = self.sim.counters;
+        self.stats.propagations = c.propagations;
+        self.stats.mj_steps = c.mj_steps;
+        self.stats.collision_queries = c.collision_queries;
+        self.stats.nodes = self.tree.nodes.len();
+        self.stats.slices = self.tree.slices.len();
+        self.stats.best_goal_distance = self.best.0;
+    }
+
+    /// Propagates one action from `state`; the rest state or `None` when it is invalid.
+    pub fn propagate(&mut self, state: &RestState, command: Command) -> Option<(Action, u32, RestState)> {
+        let action = Action::from_duration(command.ctrl, command.duration, self.timestep());
+        let t = Instant::now();
+        let p = self.sim.propagate(state, &action);
+        self.stats.physics_time_s += t.elapsed().as_secs_f64();
+        match p.outcome {
+            Ok(end) => Some((action, p.settle_steps, end)),
+            Err(_) => {
+                self.stats.invalid_propagations += 1;
+                None
+            }
+        }
+    }
+
+    /// The plan-file kind of an action: random as intended, else by its effect.
+    pub fn kind_of(intended: ActionKind, before: &RestState, after: &RestState) -> ActionKind {
+        match intended {
+            ActionKind::Random => ActionKind::Random,
+            _ if objects_moved(&before.objects, &after.objects) => ActionKind::Transfer,
+            _ => ActionKind::Transit,
+        }
+    }
+
+    /// EXTENDSTEP: propagate from node `from`, add the result to the tree, test the goal.
+    pub fn extend(&mut self, from: usize, command: Command, intended: ActionKind) -> Option<usize> {
+        let state = self.tree.nodes[from].state.clone();
+        let (action, settle_steps, end) = self.propagate(&state, command)?;
+        let kind = Self::kind_of(intended, &state, &end);
+        Some(self.add_node(from, vec![EdgeStep { action, kind, settle_steps, end }]))
+    }
+
+    /// Adds an edge (one or more propagated actions) to the tree and tests the goal.
+    pub fn add_node(&mut self, from: usize, edge: Vec<EdgeStep>) -> usize {
+        let t = Instant::now();
+        let id = self.tree.add(from, edge);
+        self.stats.tree_time_s += t.elapsed().as_secs_f64();
+        let objects = &self.tree.nodes[id].state.objects;
+        let d = self.scene.goal_distance(objects);
+        if d < self.best.0 {
+            self.best = (d, id);
+        }
+        if self.solution.is_none() && self.scene.is_goal(objects) {
+            self.solution = Some(id);
+        }
+        id
+    }
+
+    /// A uniformly random control in U.
+    pub fn random_command(&mut self) -> Command {
+        let v = self.limits.velocity;
+        let ctrl = [self.rng.gen_range(v[0][0]..=v[0][1]), self.rng.gen_range(v[1][0]..=v[1][1]), self.rng.gen_range(v[2][0]..=v[2][1])];
+        Command { ctrl, duration: self.rng.gen_range(self.limits.duration[0]..=self.limits.duration[1]) }
+    }
+
+    /// STEER: straight-line transit commands from robot pose `a` to `b` (yaw the short way),
+    /// at most `max_steer_actions` of them; empty when `a` is already at `b`.
+    pub fn steer(&self, a: &Pose2, b: &Pose2) -> Vec<Command> {
+        let delta = [b.x - a.x, b.y - a.y, wrap_angle(b.yaw - a.yaw)];
+        let v = self.limits.velocity;
+        let mut needed: f64 = 0.0;
+        for k in 0..3 {
+            let lim = if delta[k] >= 0.0 { v[k][1] } else { -v[k][0] };
+            needed = needed.max(delta[k].abs() / lim);
+        }
+        if needed < 1e-6 {
+            return Vec::new();
+        }
+        let (dmin, dmax) = (self.limits.duration[0], self.limits.duration[1]);
+        let n = ((needed / dmax).ceil() as u32).max(1);
+        let per = (needed / n as f64).max(dmin);
+        let total = needed.max(dmin);
+        let ctrl = [delta[0] / total, delta[1] / total, delta[2] / total];
+        (0..n.min(self.params.max_steer_actions)).map(|_| Command { ctrl, duration: per }).collect()
+    }
+
+    /// A robot pose drawn uniformly over the workspace and yaw.
+    pub fn uniform_robot_pose(&mut self) -> Pose2 {
+        let p = self.scene.workspace.sample(self.rng.gen(), self.rng.gen());
+        Pose2::new(p[0], p[1], self.rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI))
+    }
+
+    /// SAMPLESLICE: an object arrangement; with probability goal_bias every target lies in
+    /// its goal, else every object is uniform over the workspace (yaw uniform).
+    pub fn sample_arrangement(&mut self) -> Vec<Pose2> {
+        let goal = self.rng.gen_bool(self.params.goal_bias);
+        let scene = self.scene.clone();
+        scene
+            .objects
+            .iter()
+            .map(|o| {
+                let region = match (goal, o.goal) {
+                    (true, Some(g)) => g,
+                    _ => scene.workspace,
+                };
+                let p = region.sample(self.rng.gen(), self.rng.gen());
+                Pose2::new(p[0], p[1], self.rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI))
+            })
+            .collect()
+    }
+
+    /// RANDOMCHOICE over {robot} and the objects, with robot and target biases:
+    /// `None` is the robot, `Some(i)` object i.
+    pub fn choose_target(&mut self) -> Option<usize> {
+        let u: f64 = self.rng.gen();
+        let targets: Vec<usize> = self.scene.targets().map(|(i, _)| i).collect();
+        if u < self.params.robot_bias {
+            return None;
+        }
+        if u < self.params.robot_bias + self.params.target_bias && !targets.is_empty() {
+            return Some(targets[self.rng.gen_range(0..targets.len())]);
+        }
+        let m = self.scene.objects.len();
+        let k = self.rng.gen_range(0..=m);
+        (k < m).then_some(k)
+    }
+
+    /// QUERYGENERATOR with a static-obstacle check: up to `generator_tries` samples, the first
+    /// that touches no static obstacle and lies in the workspace (else the last one).
+    pub fn generate(&mut self, at: &RestState, object: usize, desired: &Pose2) -> Pose2 {
+        let props = self.scene.objects[object].properties;
+        let query = ObjectQuery { object: at.objects[object], desired: *desired, properties: &props };
+        let t = Instant::now();
+        let tries = self.params.generator_tries as usize;
+        let samples = self.guidance.generator.sample_many(&query, tries, &mut self.rng);
+        self.stats.guidance_time_s += t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let mut chosen = *samples.last().expect("at least one try");
+        for s in &samples {
+            if matches!(self.sim.robot_contact(at, s), Contact::Free | Contact::Object(_)) {
+                chosen = *s;
+                break;
+            }
+        }
+        self.stats.physics_time_s += t.elapsed().as_secs_f64();
+        chosen
+    }
+
+    /// QUERYPOLICY for object `object` of `at` towards `desired`, from robot pose `robot`.
+    pub fn policy(&mut self, robot: &Pose2, object_pose: &Pose2, object: usize, desired: &Pose2) -> Command {
+        let props = self.scene.objects[object].properties;
+        let query = ObjectQuery { object: *object_pose, desired: *desired, properties: &props };
+        let t = Instant::now();
+        let c = self.guidance.policy.action(robot, &query, &self.limits);
+        self.stats.guidance_time_s += t.elapsed().as_secs_f64();
+        Command { ctrl: self.limits.clamp_velocity(c.ctrl), duration: self.limits.clamp_duration(c.duration) }
+    }
+}

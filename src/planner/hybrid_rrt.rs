@@ -1,0 +1,89 @@
+//! King et al.'s HybridActionRRT: a kinodynamic RRT over full composite states, no slices.
+//! Each extension draws `control_samples` candidates, each a robot-centric random control or
+//! an object-centric primitive (a straight-line approach to a generated state concatenated
+//! with the policy's action for that state, the policy queried before the approach is
+//! simulated); every candidate is propagated as a black box and the one ending closest to the
+//! sampled composite state is kept.
+
+use super::context::{Progress, Search};
+use super::tree::{composite_distance, EdgeStep};
+use crate::guidance::simple::standard_normal;
+use crate::guidance::Command;
+use crate::plan::ActionKind;
+use rand::Rng;
+
+pub fn run(search: &mut Search, progress: &mut dyn Progress, primitive_probability: f64) {
+    let mut j = 0;
+    while !search.should_stop(j) {
+        iteration(search, primitive_probability);
+        search.found_at(j);
+        search.report(j, progress);
+        j += 1;
+    }
+}
+
+fn iteration(search: &mut Search, primitive_probability: f64) {
+    let robot_sample = search.uniform_robot_pose();
+    let objects_sample = search.sample_arrangement();
+    let t0 = std::time::Instant::now();
+    let near = search.tree.nearest_composite(&robot_sample, &objects_sample, search.params.robot_weight);
+    search.stats.tree_time_s += t0.elapsed().as_secs_f64();
+    let start = search.tree.nodes[near].state.clone();
+
+    let mut best: Option<(f64, Vec<EdgeStep>)> = None;
+    for _ in 0..search.params.control_samples {
+        let plan = if primitive_probability > 0.0 && search.rng.gen_bool(primitive_probability) {
+            primitive(search, &start, &objects_sample)
+        } else {
+            vec![(search.random_command(), ActionKind::Random)]
+        };
+        let Some(edge) = run_black_box(search, &start, &plan) else { continue };
+        let end = &edge.last().expect("non-empty").end;
+        let p = search.params;
+        let d = composite_distance(end, &robot_sample, &objects_sample, p.robot_weight, p.robot_yaw_weight, p.object_yaw_weight);
+        if best.as_ref().map_or(true, |(bd, _)| d < *bd) {
+            best = Some((d, edge));
+        }
+    }
+    if let Some((_, edge)) = best {
+        search.add_node(near, edge);
+    }
+}
+
+/// An object-centric primitive for a random object (targets favoured by target_bias).
+fn primitive(search: &mut Search, start: &crate::physics::RestState, desired: &[crate::geometry::Pose2]) -> Vec<(Command, ActionKind)> {
+    let t = match search.choose_target() {
+        Some(t) => t,
+        None => {
+            let m = search.scene.objects.len();
+            search.rng.gen_range(0..m)
+        }
+    };
+    let robot_goal = search.generate(start, t, &desired[t]);
+    // Queried before the approach is simulated: the object is assumed where it is now.
+    let mut push = search.policy(&robot_goal, &start.objects[t], t, &desired[t]);
+    let noise = search.params.action_noise;
+    if noise > 0.0 {
+        let v = search.limits.velocity;
+        for k in 0..3 {
+            push.ctrl[k] += noise * 0.5 * (v[k][1] - v[k][0]) * 0.5 * standard_normal(&mut search.rng);
+        }
+        push.ctrl = search.limits.clamp_velocity(push.ctrl);
+    }
+    let mut plan: Vec<(Command, ActionKind)> = search.steer(&start.robot, &robot_goal).into_iter().map(|c| (c, ActionKind::Transit)).collect();
+    plan.push((push, ActionKind::Transfer));
+    plan
+}
+
+/// Propagates a sequence of commands; `None` if any is invalid.
+fn run_black_box(search: &mut Search, start: &crate::physics::RestState, plan: &[(Command, ActionKind)]) -> Option<Vec<EdgeStep>> {
+    let mut edge = Vec::with_capacity(plan.len());
+    let mut state = start.clone();
+    for &(command, intended) in plan {
+        let (action, settle_steps, end) = search.propagate(&state, command)?;
+        let kind = Search::kind_of(intended, &state, &end);
+        edge.push(EdgeStep { action, kind, settle_steps, end: end.clone() });
+        state = end;
+    }
+    Some(edge)
+}

@@ -1,0 +1,177 @@
+//! The planners' named parameters, with documented defaults (from the paper's configuration
+//! files, `shared/anchors.md`) and ranges. Settable from a TOML file and from flags.
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Algorithm {
+    /// Algorithm 1: slice-based RRT guided by a generator and a policy.
+    SliceRrt,
+    /// King et al.'s HybridActionRRT: composite-state RRT, best of random controls and
+    /// object-centric primitives.
+    HybridRrt,
+    /// Naive kinodynamic rearrangement RRT with random controls (best of k).
+    Rrt,
+}
+
+impl Algorithm {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Algorithm::SliceRrt => "slice-rrt",
+            Algorithm::HybridRrt => "hybrid-rrt",
+            Algorithm::Rrt => "rrt",
+        }
+    }
+}
+
+impl std::str::FromStr for Algorithm {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "slice-rrt" => Ok(Algorithm::SliceRrt),
+            "hybrid-rrt" => Ok(Algorithm::HybridRrt),
+            "rrt" => Ok(Algorithm::Rrt),
+            _ => Err(format!("unknown algorithm '{s}' (slice-rrt, hybrid-rrt or rrt)")),
+        }
+    }
+}
+
+/// Every planner parameter. Unknown keys in a config file are errors.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlannerParams {
+    /// n_max: iterations of the outer loop.
+    pub iterations: u64,
+    /// Wall-clock limit, seconds (0 = none). When it binds, results depend on machine speed.
+    pub time_limit_s: f64,
+    /// Probability that a sampled slice puts every target in its goal.
+    pub goal_bias: f64,
+    /// Probability that t is a target object (beyond the uniform choice).
+    pub target_bias: f64,
+    /// Probability that t is the robot (beyond the uniform choice).
+    pub robot_bias: f64,
+    /// p_rand: probability of a uniformly random control instead of steer + policy.
+    pub p_rand: f64,
+    /// Shortest and longest action, seconds.
+    pub min_duration: f64,
+    pub max_duration: f64,
+    /// Most transit actions STEER chains to reach a generated robot state.
+    pub max_steer_actions: u32,
+    /// Tries to draw a generated robot state that touches no static obstacle.
+    pub generator_tries: u32,
+    /// Control samples per extension for hybrid-rrt and rrt (best of k).
+    pub control_samples: u32,
+    /// hybrid-rrt: probability that a control sample is an object-centric primitive.
+    pub primitive_probability: f64,
+    /// hybrid-rrt: Gaussian noise on primitive actions, as a fraction of each control's half-range.
+    pub action_noise: f64,
+    /// Weight of yaw (m per rad) in robot distances d_Cr.
+    pub robot_yaw_weight: f64,
+    /// Weight of yaw (m per rad) in object distances (slice distance d_s).
+    pub object_yaw_weight: f64,
+    /// Weight of the robot in composite-state distances (hybrid-rrt, rrt).
+    pub robot_weight: f64,
+    /// Shortcutting: wall-clock bound, seconds, and attempt bound (the attempt bound keeps
+    /// results deterministic when it binds first).
+    pub shortcut_time_s: f64,
+    pub shortcut_attempts: u32,
+}
+
+impl Default for PlannerParams {
+    fn default() -> Self {
+        PlannerParams {
+            iterations: 10_000,
+            time_limit_s: 180.0,
+            goal_bias: 0.1,
+            target_bias: 0.1,
+            robot_bias: 0.1,
+            p_rand: 0.1,
+            min_duration: 0.05,
+            max_duration: 0.6,
+            max_steer_actions: 6,
+            generator_tries: 5,
+            control_samples: 8,
+            primitive_probability: 0.5,
+            action_noise: 0.5,
+            robot_yaw_weight: 0.1,
+            object_yaw_weight: 0.02,
+            robot_weight: 0.3,
+            shortcut_time_s: 10.0,
+            shortcut_attempts: 100,
+        }
+    }
+}
+
+impl PlannerParams {
+    /// Checks every parameter's range; the message names the parameter.
+    pub fn validate(&self) -> Result<(), String> {
+        let prob = |name: &str, x: f64| {
+            if (0.0..=1.0).contains(&x) {
+                Ok(())
+            } else {
+                Err(format!("{name} must be a probability in [0, 1], got {x}"))
+            }
+        };
+        prob("goal_bias", self.goal_bias)?;
+        prob("target_bias", self.target_bias)?;
+        prob("robot_bias", self.robot_bias)?;
+        prob("p_rand", self.p_rand)?;
+        prob("primitive_probability", self.primitive_probability)?;
+        if self.robot_bias + self.target_bias > 1.0 {
+            return Err("robot_bias + target_bias must be at most 1".into());
+        }
+        if self.iterations == 0 {
+            return Err("iterations must be at least 1".into());
+        }
+        if !(self.time_limit_s.is_finite() && self.time_limit_s >= 0.0) {
+            return Err(format!("time_limit_s must be >= 0 (0 = none), got {}", self.time_limit_s));
+        }
+        if !(self.min_duration > 0.0 && self.min_duration <= self.max_duration && self.max_duration <= 10.0) {
+            return Err(format!("need 0 < min_duration <= max_duration <= 10 s, got {} and {}", self.min_duration, self.max_duration));
+        }
+        if self.max_steer_actions == 0 || self.max_steer_actions > 100 {
+            return Err("max_steer_actions must be in 1..=100".into());
+        }
+        if self.generator_tries == 0 || self.generator_tries > 1000 {
+            return Err("generator_tries must be in 1..=1000".into());
+        }
+        if self.control_samples == 0 || self.control_samples > 1000 {
+            return Err("control_samples must be in 1..=1000".into());
+        }
+        for (name, x) in [
+            ("action_noise", self.action_noise),
+            ("robot_yaw_weight", self.robot_yaw_weight),
+            ("object_yaw_weight", self.object_yaw_weight),
+            ("robot_weight", self.robot_weight),
+            ("shortcut_time_s", self.shortcut_time_s),
+        ] {
+            if !(x.is_finite() && x >= 0.0) {
+                return Err(format!("{name} must be a non-negative number, got {x}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_match_the_paper() {
+        let p = PlannerParams::default();
+        p.validate().unwrap();
+        assert_eq!((p.goal_bias, p.target_bias, p.robot_bias), (0.1, 0.1, 0.1));
+        assert_eq!((p.min_duration, p.max_duration), (0.05, 0.6));
+        assert_eq!(p.control_samples, 8);
+    }
+
+    #[test]
+    fn config_file_rejects_unknown_keys_and_bad_ranges() {
+        assert!(toml::from_str::<PlannerParams>("goal_bias = 0.2\n").unwrap().validate().is_ok());
+        assert!(toml::from_str::<PlannerParams>("gaol_bias = 0.2\n").is_err());
+        assert!(toml::from_str::<PlannerParams>("goal_bias = 1.5\n").unwrap().validate().is_err());
+        assert!(toml::from_str::<PlannerParams>("min_duration = 0.7\n").unwrap().validate().is_err());
+    }
+}

@@ -1,0 +1,279 @@
+//! Top-down footprints of MuJoCo geoms: the outline of a geom's projection onto the x-y plane,
+//! read from the compiled model (`geom_type`, `geom_size`, `geom_pos`, `geom_quat`,
+//! `geom_bodyid`) and expressed in the frame of the body that carries it (robot, object) or in
+//! the world (static obstacles).
+//!
+//! Spheres and upright cylinders and capsules are circles; boxes are their rotated rectangles
+//! (the hull of all eight corners, so a tilted box is right too); lying capsules are stadiums and
+//! lying cylinders rectangles; ellipsoids are sampled; meshes and other types fall back to the
+//! hull of their bounding box.
+
+use crate::geometry::Pose2;
+use crate::scene::mjcf::ModelView;
+use crate::scene::LoadedScene;
+use mujoco_rs::mujoco_c as ffi;
+
+const SPHERE: i32 = ffi::mjtGeom::mjGEOM_SPHERE as i32;
+const CAPSULE: i32 = ffi::mjtGeom::mjGEOM_CAPSULE as i32;
+const ELLIPSOID: i32 = ffi::mjtGeom::mjGEOM_ELLIPSOID as i32;
+const CYLINDER: i32 = ffi::mjtGeom::mjGEOM_CYLINDER as i32;
+const BOX: i32 = ffi::mjtGeom::mjGEOM_BOX as i32;
+const PLANE: i32 = ffi::mjtGeom::mjGEOM_PLANE as i32;
+
+/// Points sampled on a circle when a round shape becomes part of a polygon.
+const ARC_SAMPLES: usize = 48;
+
+/// A planar outline, in metres.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Footprint {
+    Circle { center: [f64; 2], radius: f64 },
+    /// A convex polygon, counter-clockwise.
+    Polygon(Vec<[f64; 2]>),
+}
+
+impl Footprint {
+    /// The footprint moved from a body frame into the world by the body's planar pose.
+    pub fn placed(&self, pose: &Pose2) -> Footprint {
+        let map = |p: [f64; 2]| {
+            let w = pose.compose(&Pose2::new(p[0], p[1], 0.0));
+            [w.x, w.y]
+        };
+        match self {
+            Footprint::Circle { center, radius } => Footprint::Circle { center: map(*center), radius: *radius },
+            Footprint::Polygon(ps) => Footprint::Polygon(ps.iter().map(|&p| map(p)).collect()),
+        }
+    }
+
+    /// Axis-aligned bounds (min, max).
+    pub fn bounds(&self) -> ([f64; 2], [f64; 2]) {
+        match self {
+            Footprint::Circle { center, radius } => ([center[0] - radius, center[1] - radius], [center[0] + radius, center[1] + radius]),
+            Footprint::Polygon(ps) => ps.iter().fold(([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]), |(lo, hi), p| {
+                ([lo[0].min(p[0]), lo[1].min(p[1])], [hi[0].max(p[0]), hi[1].max(p[1])])
+            }),
+        }
+    }
+}
+
+/// The footprints of everything that is drawn, computed once per scene.
+#[derive(Clone, Debug)]
+pub struct SceneShapes {
+    /// In the robot body frame.
+    pub robot: Vec<Footprint>,
+    /// Per object (as `scene.objects`), in the object's body frame.
+    pub objects: Vec<Vec<Footprint>>,
+    /// In the world frame.
+    pub obstacles: Vec<Footprint>,
+}
+
+impl SceneShapes {
+    pub fn new(loaded: &LoadedScene) -> SceneShapes {
+        let v = ModelView::new(&loaded.model);
+        let scene = &loaded.scene;
+        let of = |geoms: &[usize], body: usize| geoms.iter().filter_map(|&g| geom_footprint(&v, g, body)).collect::<Vec<_>>();
+        SceneShapes {
+            robot: of(&scene.robot.geoms, scene.robot.body),
+            objects: scene.objects.iter().map(|o| of(&o.geoms, o.body)).collect(),
+            obstacles: scene.obstacles.iter().filter_map(|o| geom_footprint(&v, o.geom, 0)).collect(),
+        }
+    }
+}
+
+type Mat3 = [[f64; 3]; 3];
+
+fn quat_to_mat(q: &[f64]) -> Mat3 {
+    let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
+    let (w, x, y, z) = if n > 0.0 { (q[0] / n, q[1] / n, q[2] / n, q[3] / n) } else { (1.0, 0.0, 0.0, 0.0) };
+    [
+        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
+        [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
+        [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
+    ]
+}
+
+fn mat_mul(a: &Mat3, b: &Mat3) -> Mat3 {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+fn mat_vec(a: &Mat3, v: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|i| a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2])
+}
+
+/// The geom's 3-D pose (position, rotation) in the frame of `frame_body`, an ancestor of the
+/// geom's body (0 for the world), composed through the welded bodies between them.
+fn geom_pose_in(v: &ModelView, g: usize, frame_body: usize) -> ([f64; 3], Mat3) {
+    let gp = v.geom_pos(g);
+    let mut p = [gp[0], gp[1], gp[2]];
+    let mut r = quat_to_mat(v.geom_quat(g));
+    let mut b = v.geom_body(g)[0] as usize;
+    while b != frame_body && b != 0 {
+        let rb = quat_to_mat(v.body_quat(b));
+        let bp = v.body_pos(b);
+        let q = mat_vec(&rb, p);
+        p = [q[0] + bp[0], q[1] + bp[1], q[2] + bp[2]];
+        r = mat_mul(&rb, &r);
+        b = v.body_parent(b)[0] as usize;
+    }
+    (p, r)
+}
+
+/// The top-down footprint of geom `g` in the frame of body `frame_body` (None for planes and
+/// degenerate geoms).
+pub fn geom_footprint(v: &ModelView, g: usize, frame_body: usize) -> Option<Footprint> {
+    let kind = v.geom_type(g)[0];
+    if kind == PLANE {
+        return None;
+    }
+    let s = v.geom_size(g);
+    let (p, r) = geom_pose_in(v, g, frame_body);
+    // A point of the geom frame, projected to the body frame's x-y.
+    let proj = |l: [f64; 3]| {
+        let w = mat_vec(&r, l);
+        [p[0] + w[0], p[1] + w[1]]
+    };
+    let axis = [r[0][2], r[1][2]];
+    let upright = axis[0].hypot(axis[1]) < 1e-9;
+    let circle = |radius: f64| Footprint::Circle { center: [p[0], p[1]], radius };
+    let fp = match kind {
+        SPHERE => circle(s[0]),
+        CAPSULE | CYLINDER if upright => circle(s[0]),
+        CAPSULE => {
+            // The projection of a capsule is the hull of the two end spheres' circles.
+            let (a, b) = (proj([0.0, 0.0, s[1]]), proj([0.0, 0.0, -s[1]]));
+            let mut pts = circle_points(a, s[0]);
+            pts.extend(circle_points(b, s[0]));
+            Footprint::Polygon(convex_hull(pts))
+        }
+        CYLINDER => {
+            let mut pts = Vec::with_capacity(2 * ARC_SAMPLES);
+            for z in [s[1], -s[1]] {
+                for k in 0..ARC_SAMPLES {
+                    let t = 2.0 * std::f64::consts::PI * k as f64 / ARC_SAMPLES as f64;
+                    pts.push(proj([s[0] * t.cos(), s[0] * t.sin(), z]));
+                }
+            }
+            Footprint::Polygon(convex_hull(pts))
+        }
+        BOX => Footprint::Polygon(convex_hull(box_corners([0.0; 3], [s[0], s[1], s[2]]).into_iter().map(proj).collect())),
+        ELLIPSOID => {
+            let mut pts = Vec::new();
+            for i in 0..=12 {
+                let phi = std::f64::consts::PI * i as f64 / 12.0;
+                for k in 0..ARC_SAMPLES {
+                    let t = 2.0 * std::f64::consts::PI * k as f64 / ARC_SAMPLES as f64;
+                    pts.push(proj([s[0] * phi.sin() * t.cos(), s[1] * phi.sin() * t.sin(), s[2] * phi.cos()]));
+                }
+            }
+            Footprint::Polygon(convex_hull(pts))
+        }
+        _ => {
+            // Meshes, height fields, SDFs: the geom's bounding box in its own frame.
+            let a = v.geom_aabb(g);
+            Footprint::Polygon(convex_hull(box_corners([a[0], a[1], a[2]], [a[3], a[4], a[5]]).into_iter().map(proj).collect()))
+        }
+    };
+    match &fp {
+        Footprint::Circle { radius, .. } if !(*radius > 0.0) => None,
+        Footprint::Polygon(ps) if ps.len() < 3 => None,
+        _ => Some(fp),
+    }
+}
+
+fn box_corners(c: [f64; 3], h: [f64; 3]) -> Vec<[f64; 3]> {
+    let mut out = Vec::with_capacity(8);
+    for sx in [-1.0, 1.0] {
+        for sy in [-1.0, 1.0] {
+            for sz in [-1.0, 1.0] {
+                out.push([c[0] + sx * h[0], c[1] + sy * h[1], c[2] + sz * h[2]]);
+            }
+        }
+    }
+    out
+}
+
+/// Points on a circle, counter-clockwise.
+pub fn circle_points(c: [f64; 2], r: f64) -> Vec<[f64; 2]> {
+    (0..ARC_SAMPLES)
+        .map(|k| {
+            let t = 2.0 * std::f64::consts::PI * k as f64 / ARC_SAMPLES as f64;
+            [c[0] + r * t.cos(), c[1] + r * t.sin()]
+        })
+        .collect()
+}
+
+/// Andrew's monotone chain: the convex hull, counter-clockwise, without repeated or collinear
+/// points.
+pub fn convex_hull(mut pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    pts.retain(|p| p[0].is_finite() && p[1].is_finite());
+    pts.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    let scale = pts.iter().fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs())).max(1e-12);
+    let eps = 1e-12 * scale * scale;
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    let mut hull: Vec<[f64; 2]> = Vec::with_capacity(pts.len() + 1);
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 { Box::new(pts.iter()) } else { Box::new(pts.iter().rev()) };
+        for &p in iter {
+            while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= eps {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    #[test]
+    fn hull_of_square_with_duplicates_and_inner_points() {
+        let pts = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.5, 0.5], [1.0, 1.0], [0.0, 0.0], [0.5, 0.0]];
+        let h = convex_hull(pts);
+        assert_eq!(h, vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]);
+    }
+
+    #[test]
+    fn placed_circle_and_polygon_follow_the_pose() {
+        let pose = Pose2::new(1.0, 2.0, std::f64::consts::FRAC_PI_2);
+        let c = Footprint::Circle { center: [0.1, 0.0], radius: 0.05 }.placed(&pose);
+        let Footprint::Circle { center, radius } = c else { panic!() };
+        assert!((center[0] - 1.0).abs() < 1e-12 && (center[1] - 2.1).abs() < 1e-12 && radius == 0.05);
+        let p = Footprint::Polygon(vec![[0.0, 0.0], [0.2, 0.0], [0.2, 0.1]]).placed(&pose);
+        let Footprint::Polygon(ps) = p else { panic!() };
+        assert!((ps[1][0] - 1.0).abs() < 1e-12 && (ps[1][1] - 2.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn push_one_footprints_are_true_sizes() {
+        let loaded = crate::scene::load(Path::new("scenes/push_one.xml")).expect("scene loads");
+        let shapes = SceneShapes::new(&loaded);
+        // The gripper: palm 4 x 17 cm and two fingers 10 x 2.4 cm, all rectangles.
+        assert_eq!(shapes.robot.len(), 3);
+        for f in &shapes.robot {
+            let Footprint::Polygon(ps) = f else { panic!("robot box drawn as {f:?}") };
+            assert_eq!(ps.len(), 4);
+        }
+        let (lo, hi) = shapes.robot[0].bounds();
+        assert!(((hi[0] - lo[0]) - 0.04).abs() < 1e-9 && ((hi[1] - lo[1]) - 0.17).abs() < 1e-9);
+        let (lo, hi) = shapes.robot[1].bounds();
+        assert!((lo[0] - 0.02).abs() < 1e-9 && (hi[0] - 0.12).abs() < 1e-9 && (lo[1] - 0.061).abs() < 1e-9);
+        // The box: 10 x 10 cm about its body origin.
+        let (lo, hi) = shapes.objects[0][0].bounds();
+        assert!((lo[0] + 0.05).abs() < 1e-9 && (hi[1] - 0.05).abs() < 1e-9);
+    }
+
+    #[test]
+    fn wall_obstacle_is_its_rectangle_in_the_world() {
+        let loaded = crate::scene::load(Path::new("scenes/two_boxes_wall.xml")).expect("scene loads");
+        let shapes = SceneShapes::new(&loaded);
+        assert_eq!(shapes.obstacles.len(), 1);
+        let (lo, hi) = shapes.obstacles[0].bounds();
+        assert!((lo[0] - 0.77).abs() < 1e-9 && (hi[0] - 0.83).abs() < 1e-9 && (lo[1] + 0.25).abs() < 1e-9 && (hi[1] - 0.25).abs() < 1e-9);
+        // The heavy "box" is an upright cylinder: a circle.
+        assert!(matches!(shapes.objects[1][0], Footprint::Circle { radius, .. } if (radius - 0.05).abs() < 1e-12));
+    }
+}

@@ -1,0 +1,1 @@
+//! Top-down pictures (being written).
