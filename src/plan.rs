@@ -21,6 +21,8 @@ pub enum PlanError {
     Format { path: PathBuf, found: String },
     #[error("{path}: the scene {scene} changed since the plan was made (sha256 {found}, plan says {expected})")]
     SceneChanged { path: PathBuf, scene: PathBuf, expected: String, found: String },
+    #[error("{path}: cannot read the scene {scene} that the plan names: {source}")]
+    SceneMissing { path: PathBuf, scene: PathBuf, source: std::io::Error },
     #[error("{path}: {message}")]
     Inconsistent { path: PathBuf, message: String },
     #[error("{path}: cannot write the plan: {source}")]
@@ -69,6 +71,47 @@ pub struct Plan {
 pub fn sha256_file(path: &Path) -> std::io::Result<String> {
     let bytes = std::fs::read(path)?;
     Ok(Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect())
+}
+
+/// The path of `scene` as seen from the folder of `plan` (how plans store it), falling back to
+/// the absolute scene path when there is no relative route (another drive, say).
+pub fn scene_path_for_plan(scene: &Path, plan: &Path) -> PathBuf {
+    let abs = |p: &Path| -> Option<PathBuf> {
+        let p = if p.is_absolute() { p.to_path_buf() } else { std::env::current_dir().ok()?.join(p) };
+        Some(normalize(&p))
+    };
+    let (Some(scene_abs), Some(plan_abs)) = (abs(scene), abs(plan)) else { return scene.to_path_buf() };
+    let plan_dir = plan_abs.parent().map(Path::to_path_buf).unwrap_or_default();
+    let s: Vec<_> = scene_abs.components().collect();
+    let d: Vec<_> = plan_dir.components().collect();
+    let common = s.iter().zip(&d).take_while(|(a, b)| a == b).count();
+    if common == 0 {
+        return scene_abs;
+    }
+    let mut rel = PathBuf::new();
+    for _ in common..d.len() {
+        rel.push("..");
+    }
+    for c in &s[common..] {
+        rel.push(c.as_os_str());
+    }
+    rel
+}
+
+/// Removes `.` and resolves `..` lexically (no file-system access, so the plan need not exist).
+fn normalize(p: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out = PathBuf::new();
+    for c in p.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => {
+                out.pop();
+            }
+            other => out.push(other.as_os_str()),
+        }
+    }
+    out
 }
 
 /// The version string of the linked MuJoCo library.
@@ -121,18 +164,24 @@ impl Plan {
         std::fs::rename(&tmp, path).map_err(|source| PlanError::Write { path: path.into(), source })
     }
 
-    /// The scene file the plan refers to: as written if absolute or if it exists relative to
-    /// the current folder, else relative to the plan's folder.
+    /// The scene file the plan refers to: `scene` is relative to the plan file's folder (as
+    /// nudge writes it); for plans written by hand, a path relative to the current folder is
+    /// tried second.
     pub fn resolve_scene(&self, plan_path: &Path) -> PathBuf {
-        if self.scene.is_absolute() || self.scene.exists() {
+        if self.scene.is_absolute() {
             return self.scene.clone();
         }
-        plan_path.parent().map(|d| d.join(&self.scene)).unwrap_or_else(|| self.scene.clone())
+        let beside = plan_path.parent().map(|d| d.join(&self.scene)).unwrap_or_else(|| self.scene.clone());
+        if beside.exists() || !self.scene.exists() {
+            beside
+        } else {
+            self.scene.clone()
+        }
     }
 
     /// Checks that the scene file is the one the plan was made in.
     pub fn check_scene(&self, plan_path: &Path, scene_path: &Path) -> Result<(), PlanError> {
-        let found = sha256_file(scene_path).map_err(|source| PlanError::Io { path: scene_path.into(), source })?;
+        let found = sha256_file(scene_path).map_err(|source| PlanError::SceneMissing { path: plan_path.into(), scene: scene_path.into(), source })?;
         if found != self.scene_sha256 {
             return Err(PlanError::SceneChanged { path: plan_path.into(), scene: scene_path.into(), expected: self.scene_sha256.clone(), found });
         }
@@ -206,4 +255,25 @@ pub const MOVED_TOLERANCE: f64 = 1e-3;
 /// True when any object moved by more than [`MOVED_TOLERANCE`] in position or yaw.
 pub fn objects_moved(before: &[Pose2], after: &[Pose2]) -> bool {
     before.iter().zip(after).any(|(a, b)| a.position_distance(b) > MOVED_TOLERANCE || crate::geometry::wrap_angle(a.yaw - b.yaw).abs() > MOVED_TOLERANCE)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scene_paths_are_stored_relative_to_the_plan() {
+        let cwd = std::env::current_dir().unwrap();
+        assert_eq!(scene_path_for_plan(Path::new("scenes/a.xml"), Path::new("plan.json")), PathBuf::from("scenes/a.xml"));
+        assert_eq!(scene_path_for_plan(Path::new("scenes/a.xml"), Path::new("out/p.json")), PathBuf::from("../scenes/a.xml"));
+        assert_eq!(scene_path_for_plan(&cwd.join("scenes/a.xml"), Path::new("./out/x/../p.json")), PathBuf::from("../scenes/a.xml"));
+    }
+
+    #[test]
+    fn objects_moved_uses_the_tolerance() {
+        let a = [Pose2::new(0.0, 0.0, 0.0)];
+        assert!(!objects_moved(&a, &[Pose2::new(0.0005, 0.0, 0.0)]));
+        assert!(objects_moved(&a, &[Pose2::new(0.002, 0.0, 0.0)]));
+        assert!(objects_moved(&a, &[Pose2::new(0.0, 0.0, 0.01)]));
+    }
 }

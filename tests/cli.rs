@@ -459,7 +459,6 @@ fn a_non_xml_scene_file_is_bad_input_naming_it() {
 }
 
 #[test]
-#[ignore = "bug: MuJoCo's multi-line compile messages reach stderr as is (src/scene/mjcf.rs compile)"]
 fn compile_errors_are_reported_on_one_line() {
     let t = TempDir::new("oneline");
     std::fs::write(t.join("notes.xml"), "this is not XML\n").unwrap();
@@ -510,7 +509,6 @@ fn a_plan_whose_scene_is_missing_is_bad_input_naming_the_scene() {
 }
 
 #[test]
-#[ignore = "bug: check_scene maps a missing scene to PlanError::Io, whose message says 'cannot read the plan' (src/plan.rs)"]
 fn a_missing_scene_of_a_plan_is_not_reported_as_an_unreadable_plan() {
     let t = TempDir::with_scenes("plan-scene-wording");
     assert_eq!(simulate(t.path(), PUSH_ONE, &["0.3,0,0,1"], "plan.json", &[]).code, 0);
@@ -521,7 +519,6 @@ fn a_missing_scene_of_a_plan_is_not_reported_as_an_unreadable_plan() {
 }
 
 #[test]
-#[ignore = "bug: the plan stores the scene path relative to simulate's working folder, replay resolves it from its own or the plan's folder (src/cli/simulate.rs, src/plan.rs resolve_scene)"]
 fn a_plan_written_to_another_folder_replays_from_there() {
     let t = TempDir::with_scenes("plan-folder");
     std::fs::create_dir_all(t.join("plans")).unwrap();
@@ -629,7 +626,6 @@ fn a_plan_with_bad_physics_overrides_is_bad_input() {
 }
 
 #[test]
-#[ignore = "bug: override errors from a plan's physics_overrides read as command-line flags (--cone: ...) and do not name the plan (src/cli/replay.rs)"]
 fn bad_physics_overrides_in_a_plan_name_the_plan() {
     let t = TempDir::with_scenes("plan-overrides-named");
     assert_eq!(simulate(t.path(), PUSH_ONE, &["0.3,0,0,1"], "plan.json", &[]).code, 0);

@@ -209,7 +209,18 @@ fn a_moving_start_keyframe_is_refused() {
 
 #[test]
 fn a_nan_in_the_start_keyframe_is_refused() {
-    without_mujoco_log(|| assert_convention("start_key_nan.xml", "keyframe 'start'", "qpos[4] is not finite"));
+    // MuJoCo warns about the NaN while compiling; nudge refuses the scene on that warning.
+    without_mujoco_log(|| {
+        let e = load_err("start_key_nan.xml");
+        match &e {
+            SceneError::CompileWarning { path, message } => {
+                assert_eq!(path, &fixture("start_key_nan.xml"));
+                assert!(message.contains("NaN"), "{e}");
+            }
+            other => panic!("expected a compile warning, got {other:?}"),
+        }
+        assert_inspect_refuses("start_key_nan.xml", &["NaN"]);
+    });
 }
 
 // --- MuJoCo's compiler ---
@@ -258,7 +269,6 @@ fn a_nan_body_pos_is_refused_naming_the_path() {
 /// A NaN that reaches no qpos (here a static obstacle's pos) compiles with only an
 /// `mju_warning`, and the scene loads with a NaN obstacle pose.
 #[test]
-#[ignore = "bug: MuJoCo's NaN warning goes to mju_user_warning, not the error buffer, so SceneError::CompileWarning is never raised (src/scene/mjcf.rs compile)"]
 fn a_nan_anywhere_in_the_scene_is_refused_naming_the_path() {
     let e = without_mujoco_log(|| load_err("nan_obstacle_pos.xml"));
     assert!(matches!(e, SceneError::CompileWarning { .. } | SceneError::Compile { .. }), "{e:?}");

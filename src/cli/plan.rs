@@ -147,7 +147,7 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     stats["params"] = serde_json::to_value(&params).expect("serialisable");
     let plan = Plan {
         format: plan::FORMAT.into(),
-        scene: args.scene.clone(),
+        scene: plan::scene_path_for_plan(&args.scene, &args.out),
         scene_sha256: sha,
         mujoco_version: plan::mujoco_version(),
         physics_overrides: overrides,

@@ -25,7 +25,10 @@ pub fn run(args: ReplayArgs) -> Result<Outcome, nudge::Error> {
     let plan = Plan::read(&args.plan)?;
     let scene_path = args.scene.clone().unwrap_or_else(|| plan.resolve_scene(&args.plan));
     plan.check_scene(&args.plan, &scene_path)?;
-    let loaded = nudge::open_scene(&scene_path, &plan.physics_overrides)?;
+    let loaded = nudge::open_scene(&scene_path, &plan.physics_overrides).map_err(|e| match e {
+        nudge::Error::Override(o) => nudge::Error::from(plan::PlanError::Inconsistent { path: args.plan.clone(), message: format!("physics_overrides: {o}") }),
+        other => other,
+    })?;
     if (loaded.scene.timestep - plan.timestep).abs() > 1e-15 {
         return Err(plan::PlanError::Inconsistent {
             path: args.plan.clone(),

@@ -79,7 +79,7 @@ pub fn run(args: SimulateArgs) -> Result<Outcome, nudge::Error> {
     let solved = scene.is_goal(&state.objects);
     let plan = Plan {
         format: plan::FORMAT.into(),
-        scene: args.scene.clone(),
+        scene: plan::scene_path_for_plan(&args.scene, &args.out),
         scene_sha256: sha,
         mujoco_version: plan::mujoco_version(),
         physics_overrides: overrides,

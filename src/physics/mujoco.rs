@@ -40,6 +40,7 @@ pub struct MujocoPropagator {
 
 impl MujocoPropagator {
     pub fn new(loaded: &LoadedScene, settings: PropagationSettings) -> Self {
+        crate::scene::mjcf::capture_mujoco_warnings();
         let model = loaded.model.clone();
         let scene = loaded.scene.clone();
         let mut roles = vec![GeomRole::Other; model.ffi().ngeom as usize];

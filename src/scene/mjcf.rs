@@ -6,6 +6,39 @@ use mujoco_rs::prelude::MjModel;
 use std::ffi::{CStr, CString};
 use std::path::Path;
 
+thread_local! {
+    static WARNINGS: std::cell::RefCell<Vec<String>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+unsafe extern "C" fn capture_warning(message: *const std::os::raw::c_char) {
+    if message.is_null() {
+        return;
+    }
+    // SAFETY: MuJoCo passes a NUL-terminated message.
+    let text = unsafe { CStr::from_ptr(message) }.to_string_lossy().trim().to_string();
+    WARNINGS.with(|w| w.borrow_mut().push(text));
+}
+
+/// Routes MuJoCo's warnings into a per-thread buffer instead of stderr and MUJOCO_LOG.TXT:
+/// compile warnings become [`SceneError::CompileWarning`], and simulation warnings are read
+/// from `mjData.warning` by the propagator. Idempotent.
+pub fn capture_mujoco_warnings() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    // SAFETY: set once, before any other thread could read it through MuJoCo; the handler is
+    // thread-safe (thread-local buffer).
+    ONCE.call_once(|| unsafe { ffi::mju_user_warning = Some(capture_warning) });
+}
+
+/// Takes the warnings MuJoCo raised on this thread since the last call.
+pub fn take_warnings() -> Vec<String> {
+    WARNINGS.with(|w| std::mem::take(&mut *w.borrow_mut()))
+}
+
+/// MuJoCo's messages span lines ("Element 'x', line 10"); one line reads better in an error.
+fn one_line(message: &str) -> String {
+    message.lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join("; ")
+}
+
 /// Compiles `path`, turning MuJoCo's compile errors and warnings into [`SceneError`]s.
 ///
 /// mujoco-rs's loader drops the warning text that MuJoCo leaves in its error buffer when the
@@ -15,20 +48,28 @@ pub fn compile(path: &Path) -> Result<MjModel, SceneError> {
     let text = path.to_str().ok_or_else(|| SceneError::BadPath { path: path.into() })?;
     let c_path = CString::new(text).map_err(|_| SceneError::BadPath { path: path.into() })?;
     std::fs::metadata(path).map_err(|source| SceneError::Io { path: path.into(), source })?;
+    capture_mujoco_warnings();
+    take_warnings();
     let mut buffer = vec![0 as std::os::raw::c_char; 4096];
     // SAFETY: c_path is NUL-terminated, the buffer outlives the call and its length is passed.
     let raw = unsafe { ffi::mj_loadXML(c_path.as_ptr(), std::ptr::null(), buffer.as_mut_ptr(), buffer.len() as i32) };
     // SAFETY: MuJoCo NUL-terminates what it writes; the buffer starts zeroed.
-    let message = unsafe { CStr::from_ptr(buffer.as_ptr()) }.to_string_lossy().trim().to_string();
+    let message = one_line(&unsafe { CStr::from_ptr(buffer.as_ptr()) }.to_string_lossy());
+    let mut warnings = take_warnings();
     if raw.is_null() {
         return Err(SceneError::Compile { path: path.into(), message });
     }
     // SAFETY: raw came from mj_loadXML and is not used after this.
     unsafe { ffi::mj_deleteModel(raw) };
     if !message.is_empty() {
-        return Err(SceneError::CompileWarning { path: path.into(), message });
+        warnings.insert(0, message);
     }
-    MjModel::from_xml(path).map_err(|e| SceneError::Compile { path: path.into(), message: e.to_string() })
+    if !warnings.is_empty() {
+        return Err(SceneError::CompileWarning { path: path.into(), message: one_line(&warnings.join("\n")) });
+    }
+    let model = MjModel::from_xml(path).map_err(|e| SceneError::Compile { path: path.into(), message: one_line(&e.to_string()) });
+    take_warnings();
+    model
 }
 
 /// Read-only views of the compiled model's arrays.

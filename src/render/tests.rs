@@ -1,0 +1,253 @@
+//! End-to-end tests of the public render API on the shipped scenes.
+
+use super::*;
+use crate::physics::{Action, MujocoPropagator, PropagationSettings, Propagator};
+use crate::plan::{self, ActionKind, PlanAction};
+use std::path::PathBuf;
+
+fn load(path: &str) -> LoadedScene {
+    crate::scene::load(Path::new(path)).expect("shipped scene loads")
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("nudge-render-tests-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// A plan made the way `nudge simulate` makes one: propagate each action, record its rest state.
+fn plan_of(loaded: &LoadedScene, scene_file: &str, actions: &[([f64; 3], f64)]) -> Plan {
+    let scene = loaded.scene.clone();
+    let mut sim = MujocoPropagator::new(loaded, PropagationSettings::default());
+    let mut state = sim.start_state(&scene.start_qpos);
+    let names: Vec<String> = scene.objects.iter().map(|o| o.name.clone()).collect();
+    let mut out = Vec::new();
+    for (ctrl, duration) in actions {
+        let action = Action::from_duration(*ctrl, *duration, sim.timestep());
+        let p = sim.propagate(&state, &action);
+        let end = p.outcome.expect("test actions are valid");
+        let kind = if plan::objects_moved(&state.objects, &end.objects) { ActionKind::Transfer } else { ActionKind::Transit };
+        out.push(PlanAction::new(kind, &action, p.settle_steps, &end, &names));
+        state = end;
+    }
+    Plan {
+        format: plan::FORMAT.into(),
+        scene: scene_file.into(),
+        scene_sha256: plan::sha256_file(Path::new(scene_file)).unwrap(),
+        mujoco_version: plan::mujoco_version(),
+        physics_overrides: Default::default(),
+        timestep: sim.timestep(),
+        algorithm: "hand-given".into(),
+        guidance: "none".into(),
+        seed: 0,
+        solved: scene.is_goal(&state.objects),
+        stats: serde_json::json!({}),
+        start_qpos: scene.start_qpos.clone(),
+        actions: out,
+    }
+}
+
+/// push_one: a transit towards the box, then a push of the box towards its goal.
+fn push_one_plan(loaded: &LoadedScene) -> Plan {
+    let p = plan_of(loaded, "scenes/push_one.xml", &[([0.3, 0.05, 0.0], 0.5), ([0.4, -0.03, 0.0], 1.4)]);
+    assert_eq!(p.actions.iter().map(|a| a.kind).collect::<Vec<_>>(), [ActionKind::Transit, ActionKind::Transfer]);
+    p
+}
+
+/// The body of the first `<g class="NAME"...>` group.
+fn group<'a>(svg: &'a str, name: &str) -> &'a str {
+    let open = format!("<g class=\"{name}\"");
+    let start = svg.find(&open).unwrap_or_else(|| panic!("no group {name} in\n{svg}"));
+    let body = &svg[start..];
+    &body[..body.find("</g>").unwrap()]
+}
+
+#[test]
+fn scene_svg_has_workspace_rect_goal_circle_and_robot_polygons() {
+    let loaded = load("scenes/push_one.xml");
+    let out = temp("push_one.svg");
+    render_scene(&loaded, &out, &RenderOptions::default()).unwrap();
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert!(svg.starts_with("<?xml") && svg.trim_end().ends_with("</svg>"));
+
+    // The workspace (2 m x 1.2 m) is an axis-aligned rectangle; the plot is its width plus a
+    // 7 cm margin on each side, so the rectangle is 2.0 / 2.14 of the plot width.
+    let ws = group(&svg, "workspace");
+    assert!(ws.contains("<rect "), "{ws}");
+    let v = layout::Layout::new(&loaded.scene.workspace, 1200, false, &[]).view;
+    let corner = v.px([-0.5, 0.6]);
+    assert!(ws.contains(&format!("x=\"{}\"", svg_num(corner[0]))), "workspace corner {corner:?} not in {ws}");
+    assert!(ws.contains(&format!("width=\"{}\"", svg_num(v.len(2.0)))), "{ws}");
+
+    // The goal disc of radius 10 cm, dashed.
+    let goals = group(&svg, "goals");
+    let goal_center = v.px([1.0, 0.0]);
+    assert!(goals.contains(&format!("<circle cx=\"{}\" cy=\"{}\" r=\"{}\"", svg_num(goal_center[0]), svg_num(goal_center[1]), svg_num(v.len(0.1)))), "{goals}");
+    assert!(goals.contains("stroke-dasharray"), "{goals}");
+
+    // The gripper's palm and two fingers.
+    let robot = group(&svg, "robot");
+    assert_eq!(robot.matches("<rect ").count() + robot.matches("<polygon ").count(), 3, "{robot}");
+    // The box, a target: drawn in the target colour.
+    assert!(group(&svg, "objects").contains(&palette::TARGET.hex()));
+    // Legend and scale bar are there.
+    assert!(svg.contains(">Robot</text>") && svg.contains(">Goal region</text>") && svg.contains(">20 cm</text>"), "{svg}");
+    // push_one has no static obstacle, so the legend does not offer one.
+    assert!(!svg.contains("Static obstacle"));
+}
+
+fn svg_num(v: f64) -> String {
+    let s = format!("{v:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+#[test]
+fn rotated_robot_is_drawn_as_polygons() {
+    let loaded = load("scenes/push_one.xml");
+    let mut qpos = loaded.scene.start_qpos.clone();
+    qpos[loaded.scene.robot.qpos[2]] = 0.6;
+    let d = figure::scene_picture(&loaded, &qpos, &RenderOptions::default());
+    let svg = svg::to_svg(&d);
+    assert_eq!(group(&svg, "robot").matches("<polygon ").count(), 3);
+}
+
+#[test]
+fn png_has_the_requested_width_and_shows_the_scene() {
+    let loaded = load("scenes/two_boxes_wall.xml");
+    let opts = RenderOptions { width_px: 900, title: Some("two_boxes_wall".into()), ..RenderOptions::default() };
+    let out = temp("two_boxes_wall.png");
+    render_scene(&loaded, &out, &opts).unwrap();
+    let bytes = std::fs::read(&out).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let pm = tiny_skia::Pixmap::decode_png(&bytes).expect("a valid PNG");
+    assert_eq!(pm.width(), 900);
+    assert!(pm.height() > 300 && pm.height() < 900, "height {}", pm.height());
+    let first = pm.pixels()[0];
+    assert!(pm.pixels().iter().any(|p| *p != first), "a single colour");
+    // The wall, the robot and the targets are all visible in their colours.
+    for c in [palette::OBSTACLE, palette::ROBOT, palette::TARGET] {
+        let n = pm.pixels().iter().filter(|p| (p.red(), p.green(), p.blue()) == (c.r, c.g, c.b)).count();
+        assert!(n > 50, "only {n} pixels of {}", c.hex());
+    }
+}
+
+#[test]
+fn gif_of_a_two_action_plan_has_more_frames_than_actions() {
+    let loaded = load("scenes/push_one.xml");
+    let plan = push_one_plan(&loaded);
+    let out = temp("push_one_plan.gif");
+    let opts = RenderOptions { width_px: 400, frame_every_steps: 50, ..RenderOptions::default() };
+    render_plan(&loaded, &plan, &out, &opts).unwrap();
+    let file = std::fs::File::open(&out).unwrap();
+    let mut dec = gif::DecodeOptions::new().read_info(std::io::BufReader::new(file)).expect("a valid GIF");
+    assert_eq!(dec.width(), 400);
+    let mut frames = 0;
+    let mut total_delay = 0u32;
+    while let Some(f) = dec.read_next_frame().unwrap() {
+        frames += 1;
+        total_delay += f.delay as u32;
+    }
+    let steps: u32 = plan.actions.iter().map(|a| a.push_steps + a.settle_steps).sum();
+    assert!(frames > plan.actions.len(), "{frames} frames");
+    assert!(frames as u32 >= steps / 50, "{frames} frames for {steps} steps");
+    // Played at 20 fps plus the holds at both ends.
+    let expected = steps as f64 / 50.0 * 5.0 + 250.0;
+    assert!((total_delay as f64 - expected).abs() < 15.0, "total delay {total_delay} cs, expected about {expected}");
+}
+
+#[test]
+fn plan_svg_shows_both_action_kinds_and_the_faded_start() {
+    let loaded = load("scenes/push_one.xml");
+    let plan = push_one_plan(&loaded);
+    let out = temp("push_one_plan.svg");
+    render_plan(&loaded, &plan, &out, &RenderOptions { title: Some("push_one & friends".into()), ..RenderOptions::default() }).unwrap();
+    let svg = std::fs::read_to_string(&out).unwrap();
+    let path = group(&svg, "robot-path");
+    assert!(path.contains(&palette::TRANSIT.hex()) && path.contains(&palette::TRANSFER.hex()), "{path}");
+    assert!(svg.contains("<g class=\"objects-start\"") && svg.contains("<g class=\"robot-start\""));
+    assert!(svg.contains("<g class=\"robot-rest-poses\""));
+    assert!(svg.contains(">Transit</text>") && svg.contains(">Transfer</text>"));
+    assert!(svg.contains(">push_one &amp; friends</text>"));
+}
+
+#[test]
+fn plan_png_is_written() {
+    let loaded = load("scenes/push_one.xml");
+    let plan = push_one_plan(&loaded);
+    let out = temp("push_one_plan.png");
+    render_plan(&loaded, &plan, &out, &RenderOptions { width_px: 640, ..RenderOptions::default() }).unwrap();
+    let pm = tiny_skia::Pixmap::load_png(&out).unwrap();
+    assert_eq!(pm.width(), 640);
+}
+
+#[test]
+fn bad_extension_is_refused_naming_the_file() {
+    let loaded = load("scenes/push_one.xml");
+    for name in ["picture.jpg", "picture", "picture.svg.txt"] {
+        let out = temp(name);
+        let err = render_scene(&loaded, &out, &RenderOptions::default()).unwrap_err();
+        assert!(matches!(&err, RenderError::UnsupportedExtension { path } if path == &out), "{err:?}");
+        assert!(err.to_string().contains(name), "{err}");
+        assert!(!out.exists());
+    }
+    // Extensions are case-insensitive.
+    assert_eq!(Format::of(Path::new("a.PNG")).unwrap(), Format::Png);
+}
+
+#[test]
+fn plan_for_another_model_is_refused() {
+    let loaded = load("scenes/push_one.xml");
+    let mut plan = push_one_plan(&loaded);
+    plan.actions[1].qpos.pop();
+    let out = temp("mismatch.png");
+    let err = render_plan(&loaded, &plan, &out, &RenderOptions::default()).unwrap_err();
+    assert!(matches!(err, RenderError::PlanMismatch { .. }), "{err:?}");
+    assert!(err.to_string().contains("actions[1].qpos"), "{err}");
+}
+
+#[test]
+fn silly_options_are_refused() {
+    let loaded = load("scenes/push_one.xml");
+    let out = temp("tiny.png");
+    for opts in [
+        RenderOptions { width_px: 10, ..RenderOptions::default() },
+        RenderOptions { fps: 0, ..RenderOptions::default() },
+        RenderOptions { frame_every_steps: 0, ..RenderOptions::default() },
+    ] {
+        assert!(matches!(render_scene(&loaded, &out, &opts), Err(RenderError::InvalidOptions { .. })));
+    }
+}
+
+#[test]
+fn unwritable_output_is_an_io_error_naming_the_file() {
+    let loaded = load("scenes/push_one.xml");
+    let out = temp("no-such-folder").join("x.svg");
+    let err = render_scene(&loaded, &out, &RenderOptions::default()).unwrap_err();
+    assert!(matches!(&err, RenderError::Io { path, .. } if path == &out), "{err:?}");
+}
+
+/// Writes sample pictures for a person to look at:
+/// `cargo test --lib render::tests::write_samples -- --ignored`.
+#[test]
+#[ignore = "writes sample pictures to /tmp/nudge-render-samples"]
+fn write_samples() {
+    let dir = Path::new("/tmp/nudge-render-samples");
+    std::fs::create_dir_all(dir).unwrap();
+    let push_one = load("scenes/push_one.xml");
+    let plan = push_one_plan(&push_one);
+    let two = load("scenes/two_boxes_wall.xml");
+    let two_plan = plan_of(
+        &two,
+        "scenes/two_boxes_wall.xml",
+        &[([0.3, 0.35, 0.0], 0.6), ([0.0, 0.0, 0.8], 0.5), ([0.4, 0.0, -0.6], 0.8), ([0.35, -0.05, 0.0], 1.2), ([0.0, -0.45, 0.0], 0.8)],
+    );
+    let titled = RenderOptions { title: Some("push_one".into()), ..RenderOptions::default() };
+    for ext in ["svg", "png"] {
+        render_scene(&push_one, &dir.join(format!("push_one_scene.{ext}")), &titled).unwrap();
+        render_scene(&two, &dir.join(format!("two_boxes_wall_scene.{ext}")), &RenderOptions::default()).unwrap();
+        render_plan(&push_one, &plan, &dir.join(format!("push_one_plan.{ext}")), &titled).unwrap();
+        render_plan(&two, &two_plan, &dir.join(format!("two_boxes_wall_plan.{ext}")), &RenderOptions { title: Some("two_boxes_wall: hand-given plan".into()), ..RenderOptions::default() }).unwrap();
+    }
+    render_plan(&push_one, &plan, &dir.join("push_one_plan.gif"), &RenderOptions { width_px: 800, ..titled.clone() }).unwrap();
+    render_plan(&two, &two_plan, &dir.join("two_boxes_wall_plan.gif"), &RenderOptions { width_px: 800, ..RenderOptions::default() }).unwrap();
+}

@@ -1,0 +1,137 @@
+//! Whole plans: every algorithm solves push_one, plans replay exactly, runs are deterministic,
+//! shortcutting never makes a plan invalid or longer, and `nudge plan` exit codes.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_nudge")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("nudge-planner-test-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn plan(scene: &str, algorithm: &str, seed: u64, out: &Path, extra: &[&str]) -> std::process::Output {
+    Command::new(bin())
+        .args(["plan", scene, "--algorithm", algorithm, "--seed", &seed.to_string(), "--quiet", "--time-limit", "0", "--out"])
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn without_wall_clock(mut v: serde_json::Value) -> serde_json::Value {
+    let stats = v["stats"].as_object_mut().unwrap();
+    stats.retain(|k, _| !k.ends_with("_s") || k == "params");
+    v
+}
+
+#[test]
+fn every_algorithm_solves_push_one_and_its_plan_replays_exactly() {
+    let dir = temp_dir("solve");
+    for algorithm in ["slice-rrt", "hybrid-rrt", "rrt"] {
+        for seed in [1, 2] {
+            let out = dir.join(format!("{algorithm}-{seed}.json"));
+            let o = plan("scenes/push_one.xml", algorithm, seed, &out, &["--iterations", "1500"]);
+            assert_eq!(o.status.code(), Some(0), "{algorithm} seed {seed}: {}", String::from_utf8_lossy(&o.stderr));
+            let p = read_json(&out);
+            assert_eq!(p["solved"], true);
+            assert_eq!(p["algorithm"], algorithm);
+            assert!(!p["actions"].as_array().unwrap().is_empty());
+            let r = Command::new(bin()).arg("replay").arg(&out).output().unwrap();
+            assert_eq!(r.status.code(), Some(0), "replay of {algorithm} seed {seed}: {}{}", String::from_utf8_lossy(&r.stdout), String::from_utf8_lossy(&r.stderr));
+        }
+    }
+}
+
+#[test]
+fn same_seed_gives_the_same_plan() {
+    let dir = temp_dir("determinism");
+    for algorithm in ["slice-rrt", "hybrid-rrt"] {
+        let (a, b) = (dir.join(format!("{algorithm}-a.json")), dir.join(format!("{algorithm}-b.json")));
+        assert_eq!(plan("scenes/push_one.xml", algorithm, 7, &a, &["--iterations", "1500"]).status.code(), Some(0));
+        assert_eq!(plan("scenes/push_one.xml", algorithm, 7, &b, &["--iterations", "1500"]).status.code(), Some(0));
+        assert_eq!(without_wall_clock(read_json(&a)), without_wall_clock(read_json(&b)), "{algorithm}");
+    }
+    // A different seed explores differently.
+    let c = dir.join("c.json");
+    assert_eq!(plan("scenes/push_one.xml", "slice-rrt", 8, &c, &["--iterations", "1500"]).status.code(), Some(0));
+    assert_ne!(without_wall_clock(read_json(&dir.join("slice-rrt-a.json")))["actions"], without_wall_clock(read_json(&c))["actions"]);
+}
+
+#[test]
+fn shortcutting_never_makes_a_plan_invalid_or_longer() {
+    let dir = temp_dir("shortcut");
+    for seed in 1..=4 {
+        let out = dir.join(format!("s{seed}.json"));
+        let o = plan("scenes/push_one.xml", "slice-rrt", seed, &out, &["--iterations", "1500", "--param", "shortcut_attempts=200"]);
+        assert_eq!(o.status.code(), Some(0));
+        let p = read_json(&out);
+        let s = &p["stats"];
+        assert!(s["plan_actions"].as_u64() <= s["plan_actions_before_shortcut"].as_u64(), "{s}");
+        assert!(s["plan_duration"].as_f64().unwrap() <= s["plan_duration_before_shortcut"].as_f64().unwrap() + 1e-9 || s["plan_actions"].as_u64() < s["plan_actions_before_shortcut"].as_u64());
+        assert_eq!(s["plan_actions"].as_u64().unwrap() as usize, p["actions"].as_array().unwrap().len());
+        let r = Command::new(bin()).arg("replay").arg(&out).output().unwrap();
+        assert_eq!(r.status.code(), Some(0), "{}", String::from_utf8_lossy(&r.stdout));
+    }
+}
+
+#[test]
+fn unsolved_within_budget_exits_1_and_still_writes_the_plan() {
+    let dir = temp_dir("unsolved");
+    let out = dir.join("u.json");
+    let o = plan("scenes/two_boxes_wall.xml", "rrt", 1, &out, &["--iterations", "2"]);
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    let p = read_json(&out);
+    assert_eq!(p["solved"], false);
+    assert_eq!(p["stats"]["stop_reason"], "iterations");
+    assert_eq!(p["stats"]["iterations"], 2);
+    // An approximate plan replays too (it is not solved).
+    let r = Command::new(bin()).args(["replay", "--allow-unsolved"]).arg(&out).output().unwrap();
+    assert_eq!(r.status.code(), Some(0));
+}
+
+#[test]
+fn bad_planning_input_exits_2_with_its_own_message() {
+    let dir = temp_dir("bad");
+    let cases: &[(&[&str], &str)] = &[
+        (&["tests/fixtures/plan_no_targets.xml"], "no object has a goal"),
+        (&["tests/fixtures/plan_start_in_wall.xml"], "touching static obstacle 'wall'"),
+        (&["tests/fixtures/plan_start_outside_workspace.xml"], "object 'box' starts outside the workspace"),
+        (&["scenes/push_one.xml", "--algorithm", "astar"], "unknown algorithm"),
+        (&["scenes/push_one.xml", "--guidance", "magic"], "expected simple or learned"),
+        (&["scenes/push_one.xml", "--param", "goal_bias=2"], "goal_bias must be a probability"),
+        (&["scenes/push_one.xml", "--param", "gaol_bias=0.2"], "unknown field"),
+        (&["scenes/push_one.xml", "--param", "goal_bias"], "expected KEY=VALUE"),
+        (&["scenes/push_one.xml", "--config", "does/not/exist.toml"], "cannot read the config"),
+        (&["scenes/push_one.xml", "--iterations", "0"], "iterations must be at least 1"),
+    ];
+    for (args, needle) in cases {
+        let o = Command::new(bin()).arg("plan").args(*args).arg("--quiet").arg("--out").arg(dir.join("x.json")).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: expected '{needle}' in: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert_eq!(err.trim().lines().count(), 1, "one-line error expected: {err}");
+    }
+}
+
+#[test]
+fn config_file_sets_parameters() {
+    let dir = temp_dir("config");
+    let cfg = dir.join("p.toml");
+    std::fs::write(&cfg, "iterations = 3\ngoal_bias = 0.5\n").unwrap();
+    let out = dir.join("c.json");
+    let o = plan("scenes/two_boxes_wall.xml", "slice-rrt", 1, &out, &["--config", cfg.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let p = read_json(&out);
+    assert_eq!(p["stats"]["params"]["goal_bias"], 0.5);
+    assert_eq!(p["stats"]["iterations"], 3);
+}
