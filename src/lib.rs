@@ -4,6 +4,7 @@
 //! Architecture: [`scene`] reads MJCF scenes, [`physics`] propagates actions to rest states,
 //! [`plan`] reads, writes and replays plan files.
 
+pub mod bench;
 pub mod error;
 pub mod geometry;
 pub mod guidance;

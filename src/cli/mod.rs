@@ -1,5 +1,6 @@
 //! Command-line arguments, parsed once into validated settings, and the commands.
 
+mod bench_physics;
 mod inspect;
 mod physics_args;
 mod plan;
@@ -31,6 +32,8 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Plan pushing actions that bring every target into its goal.
     Plan(plan::PlanArgs),
+    /// Measure the MuJoCo bridge: bare mj_step rate against propagate, side by side.
+    BenchPhysics(bench_physics::BenchPhysicsArgs),
     /// Re-simulate a plan and check that it reproduces (to 1e-9) and reaches every goal.
     Replay(replay::ReplayArgs),
 }
@@ -41,5 +44,6 @@ pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
         Command::Simulate(a) => simulate::run(a),
         Command::Replay(a) => replay::run(a),
         Command::Plan(a) => plan::run(a),
+        Command::BenchPhysics(a) => bench_physics::run(a),
     }
 }

@@ -60,7 +60,8 @@ impl Stroke {
     }
 }
 
-/// Fill and outline of a primitive; for text only `fill` (the text colour) is used.
+/// Fill and outline of a primitive; for text `fill` is the text colour and `stroke` a halo
+/// drawn behind the glyphs.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Style {
     pub fill: Option<Color>,

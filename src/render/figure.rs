@@ -1,7 +1,7 @@
 //! The pictures themselves, as [`Drawing`]s: a scene at one state, a whole plan (start faded,
 //! end solid, the robot's path through its rest poses), and the frames of an animation.
 
-use super::drawing::{Color, Drawing, Shape, Stroke, Style};
+use super::drawing::{Anchor, Color, Drawing, Shape, Stroke, Style};
 use super::footprint::{Footprint, SceneShapes};
 use super::layout::Layout;
 use super::legend::{draw_legend, draw_top_strip, LegendEntry};
@@ -147,8 +147,8 @@ impl<'a> Figure<'a> {
             let at = if below[1] + 1.2 * f < plot_bottom { [below[0], below[1] + 1.05 * f] } else { [below[0], v.px([0.0, hi[1]])[1] - 0.35 * f] };
             d.plot(
                 "goal-labels",
-                Shape::Text { at, text: format!("goal: {}", o.name), size: f, anchor: super::drawing::Anchor::Middle, bold: false },
-                Style::fill(palette::TARGET.shade(0.45)),
+                Shape::Text { at, text: format!("goal: {}", o.name), size: f, anchor: Anchor::Middle, bold: false },
+                label_style(palette::TARGET.shade(0.45), f),
             );
         }
 
@@ -165,8 +165,21 @@ impl<'a> Figure<'a> {
             Look::Solid => ("objects", Style::filled_outlined(c, Stroke::solid(c.shade(0.35), line))),
             Look::Faded => ("objects-start", Style::filled_outlined(c.tint(palette::FADE), Stroke::dashed(c.tint(0.2), 0.9 * line, 3.0 * line, 2.0 * line))),
         };
-        for f in &self.shapes.objects[i] {
-            d.plot(layer, footprint_shape(v, &f.placed(pose)), style.clone());
+        let placed: Vec<Footprint> = self.shapes.objects[i].iter().map(|f| f.placed(pose)).collect();
+        for f in &placed {
+            d.plot(layer, footprint_shape(v, f), style.clone());
+        }
+        if look == Look::Solid && !placed.is_empty() {
+            // The name under the object (above it at the bottom of the plot).
+            let (lo, hi) = placed.iter().map(Footprint::bounds).fold(([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]), |(lo, hi), (a, b)| {
+                ([lo[0].min(a[0]), lo[1].min(a[1])], [hi[0].max(b[0]), hi[1].max(b[1])])
+            });
+            let f = 0.62 * self.layout.font;
+            let below = v.px([(lo[0] + hi[0]) / 2.0, lo[1]]);
+            let plot_bottom = v.origin[1] + v.height_px();
+            let at = if below[1] + 1.3 * f < plot_bottom { [below[0], below[1] + 1.1 * f] } else { [below[0], v.px([0.0, hi[1]])[1] - 0.4 * f] };
+            let name = &self.scene.objects[i].name;
+            d.plot("object-labels", Shape::Text { at, text: name.clone(), size: f, anchor: Anchor::Middle, bold: false }, label_style(c.shade(0.5), f));
         }
     }
 
@@ -240,6 +253,11 @@ impl<'a> Figure<'a> {
         draw_legend(d, &self.layout, &self.entries);
         draw_top_strip(d, &self.layout, self.title.as_deref(), clock);
     }
+}
+
+/// Labels inside the plot get a halo of the workspace colour, to stay legible over shapes.
+fn label_style(color: Color, size: f64) -> Style {
+    Style::filled_outlined(color, Stroke::solid(palette::WORKSPACE_FILL.alpha(0.9), 0.22 * size))
 }
 
 fn goal_stroke(line: f64) -> Stroke {

@@ -31,6 +31,9 @@ pub struct Layout {
     pub scale_bar: [f64; 2],
     /// Per legend entry: left end of its swatch (x, centre y), pixels.
     pub legend: Vec<[f64; 2]>,
+    /// The workspace's left and right edges (x, pixels): the legend and the top strip align
+    /// with them.
+    pub edges: [f64; 2],
 }
 
 impl Layout {
@@ -70,8 +73,10 @@ impl Layout {
         let spacing = 1.5 * font;
         let (swatch_w, swatch_gap) = (1.7 * font, 0.45 * font);
         let top = pad + strip + view.height_px() + 0.55 * font;
-        let right = w - pad;
-        let mut x = pad;
+        // Aligned with the workspace's edges.
+        let left = view.px([lo[0], 0.0])[0];
+        let right = view.px([hi[0], 0.0])[0];
+        let mut x = left;
         let mut row = 0usize;
         let center = |row: usize| top + (row as f64 + 0.5) * row_h;
         let bar_w = view.len(grid) + swatch_gap + text_width(&length_label(grid), legend_font);
@@ -80,15 +85,15 @@ impl Layout {
         let mut legend = Vec::with_capacity(entries.len());
         for e in entries {
             let item_w = swatch_w + swatch_gap + text_width(&e.label, legend_font);
-            if x + item_w > right && x > pad {
+            if x + item_w > right && x > left {
                 row += 1;
-                x = pad;
+                x = left;
             }
             legend.push([x, center(row)]);
             x += item_w + spacing;
         }
         let height = (top + (row as f64 + 1.0) * row_h + 0.45 * pad).ceil();
-        Layout { width: width_px, height: height as u32, font, line, pad, view, top_baseline, grid, scale_bar, legend }
+        Layout { width: width_px, height: height as u32, font, line, pad, view, top_baseline, grid, scale_bar, legend, edges: [left, right] }
     }
 }
 

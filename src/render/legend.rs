@@ -66,12 +66,12 @@ pub fn draw_top_strip(d: &mut Drawing, layout: &Layout, title: Option<&str>, clo
     let f = 1.05 * layout.font;
     if let Some(t) = title {
         if clock.is_some() {
-            d.text("title", [layout.pad, y], t, f, Anchor::Start, true, palette::TEXT);
+            d.text("title", [layout.edges[0], y], t, f, Anchor::Start, true, palette::TEXT);
         } else {
-            d.text("title", [layout.width as f64 / 2.0, y], t, f, Anchor::Middle, true, palette::TEXT);
+            d.text("title", [(layout.edges[0] + layout.edges[1]) / 2.0, y], t, f, Anchor::Middle, true, palette::TEXT);
         }
     }
     if let Some(c) = clock {
-        d.text("clock", [layout.width as f64 - layout.pad, y], c, 0.9 * layout.font, Anchor::End, false, palette::TEXT_MUTED);
+        d.text("clock", [layout.edges[1], y], c, 0.9 * layout.font, Anchor::End, false, palette::TEXT_MUTED);
     }
 }

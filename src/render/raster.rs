@@ -56,6 +56,15 @@ pub fn rasterize(d: &Drawing) -> Pixmap {
             Shape::Polyline(ps) => (poly_path(ps, false), false),
             Shape::Circle { center, radius } => (PathBuilder::from_circle(center[0] as f32, center[1] as f32, *radius as f32), true),
             Shape::Text { at, text, size, anchor, bold } => {
+                if let Some(h) = &item.style.stroke {
+                    // A halo: the text in the halo colour around a small circle.
+                    let r = h.width / 2.0;
+                    for k in 0..8 {
+                        let t = k as f64 * std::f64::consts::FRAC_PI_4;
+                        let p = [at[0] + r * t.cos(), at[1] + r * t.sin()];
+                        font::draw_text(&mut pm, p, text, *size, *anchor, *bold, h.color, mask);
+                    }
+                }
                 if let Some(c) = item.style.fill {
                     font::draw_text(&mut pm, *at, text, *size, *anchor, *bold, c, mask);
                 }

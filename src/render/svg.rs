@@ -114,6 +114,10 @@ fn item(out: &mut String, it: &Item) {
                 out.push_str(" font-weight=\"bold\"");
             }
             color_attrs(out, "fill", Some(it.style.fill.unwrap_or(Color::BLACK)));
+            if let Some(h) = &it.style.stroke {
+                color_attrs(out, "stroke", Some(h.color));
+                let _ = write!(out, " stroke-width=\"{}\" stroke-linejoin=\"round\" paint-order=\"stroke\"", num(h.width));
+            }
             let _ = write!(out, ">{}</text>\n", escape(text));
             return;
         }

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The main job: set up (idempotent), build, plan a shipped scene and draw the plan.
+#   scripts/run.sh [SCENE] [extra `nudge plan` flags...]
+# Writes out/<scene>.plan.json and out/<scene>.svg (and .png), then replays the plan.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scene="${1:-scenes/slalom.xml}"
+shift || true
+scripts/setup.sh
+cargo build --release --locked
+name="$(basename "$scene" .xml)"
+mkdir -p out
+status=0
+./target/release/nudge plan "$scene" --out "out/$name.plan.json" "$@" || status=$?
+if [[ $status -gt 1 ]]; then exit $status; fi
+if ./target/release/nudge help render >/dev/null 2>&1; then
+    ./target/release/nudge render "out/$name.plan.json" --out "out/$name.svg"
+    ./target/release/nudge render "out/$name.plan.json" --out "out/$name.png"
+    echo "picture: out/$name.svg, out/$name.png" >&2
+fi
+./target/release/nudge replay "out/$name.plan.json" --allow-unsolved
+exit $status

@@ -1,0 +1,50 @@
+use super::Outcome;
+use clap::Args;
+use nudge::physics::PhysicsOverrides;
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct BenchPhysicsArgs {
+    /// Scene files (default: every scene in scenes/).
+    pub scenes: Vec<PathBuf>,
+    /// Random actions per scene.
+    #[arg(long, default_value_t = 200)]
+    pub actions: usize,
+    /// Times each action is run (alternating propagate and bare steps).
+    #[arg(long, default_value_t = 3)]
+    pub rounds: usize,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Print JSON lines instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: BenchPhysicsArgs) -> Result<Outcome, nudge::Error> {
+    let mut scenes = args.scenes.clone();
+    if scenes.is_empty() {
+        let dir = PathBuf::from("scenes");
+        let entries = std::fs::read_dir(&dir).map_err(|e| nudge::Error::Io { path: dir.clone(), message: e.to_string() })?;
+        scenes = entries.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "xml")).collect();
+        scenes.sort();
+    }
+    if args.actions == 0 || args.rounds == 0 {
+        return Err(nudge::Error::Usage("--actions and --rounds must be at least 1".into()));
+    }
+    if !args.json {
+        println!("{:<28} {:>7} {:>7} {:>12} {:>12} {:>14} {:>10} {:>9}", "scene", "actions", "valid", "steps/action", "bare step/s", "propagate st/s", "ratio", "ms/action");
+    }
+    for path in &scenes {
+        let loaded = nudge::open_scene(path, &PhysicsOverrides::default())?;
+        let b = nudge::bench::physics::run(&loaded, args.actions, args.rounds, args.seed);
+        if args.json {
+            println!("{}", serde_json::to_string(&b).expect("serialisable"));
+        } else {
+            println!(
+                "{:<28} {:>7} {:>7} {:>12.0} {:>12.0} {:>14.0} {:>10.3} {:>9.3}",
+                path.display(), b.actions, b.valid_actions, b.mean_steps_per_action, b.bare_steps_per_s, b.propagate_steps_per_s, b.overhead_ratio, b.mean_propagate_ms
+            );
+        }
+    }
+    Ok(Outcome::Success)
+}
