@@ -13,6 +13,8 @@ pub enum Error {
     Plan(#[from] PlanError),
     #[error(transparent)]
     Override(#[from] OverrideError),
+    #[error(transparent)]
+    Datagen(#[from] crate::datagen::DatagenError),
     /// Valid syntax, invalid meaning (a flag value, an action string, a config entry).
     #[error("{0}")]
     Usage(String),

@@ -1,6 +1,7 @@
 //! Command-line arguments, parsed once into validated settings, and the commands.
 
 mod bench_physics;
+mod datagen;
 mod inspect;
 mod physics_args;
 mod plan;
@@ -32,6 +33,8 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Plan pushing actions that bring every target into its goal.
     Plan(plan::PlanArgs),
+    /// Generate training data: robot-object pushes in an obstacle-free world (.npz).
+    Datagen(datagen::DatagenArgs),
     /// Measure the MuJoCo bridge: bare mj_step rate against propagate, side by side.
     BenchPhysics(bench_physics::BenchPhysicsArgs),
     /// Re-simulate a plan and check that it reproduces (to 1e-9) and reaches every goal.
@@ -45,5 +48,6 @@ pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
         Command::Replay(a) => replay::run(a),
         Command::Plan(a) => plan::run(a),
         Command::BenchPhysics(a) => bench_physics::run(a),
+        Command::Datagen(a) => datagen::run(a),
     }
 }

@@ -336,8 +336,8 @@ pub fn plan_picture(loaded: &LoadedScene, plan: &Plan, opts: &RenderOptions) -> 
     if !kinds.is_empty() {
         fig.draw_path(&mut d, &robot, &kinds, 1.0, true);
     }
-    for i in 0..scene.objects.len() {
-        fig.draw_object(&mut d, i, &last[i], Look::Solid);
+    for (i, pose) in last.iter().enumerate() {
+        fig.draw_object(&mut d, i, pose, Look::Solid);
     }
     fig.draw_robot(&mut d, &robot[robot.len() - 1], Look::Solid);
     fig.finish(&mut d, None);

@@ -23,8 +23,9 @@ fn pick(size: f64, bold: bool) -> (RasterHeight, f64, f64, FontWeight) {
 }
 
 /// Draws one line of text with its baseline at `at` (pixels).
+#[allow(clippy::too_many_arguments)]
 pub fn draw_text(pixmap: &mut Pixmap, at: [f64; 2], text: &str, size: f64, anchor: Anchor, bold: bool, color: Color, mask: Option<&Mask>) {
-    if text.is_empty() || !(size > 0.0) || color.a <= 0.0 {
+    if text.is_empty() || size.is_nan() || size <= 0.0 || color.a <= 0.0 {
         return;
     }
     let (height, baseline, em, weight) = pick(size, bold);

@@ -173,7 +173,7 @@ pub fn geom_footprint(v: &ModelView, g: usize, frame_body: usize) -> Option<Foot
         }
     };
     match &fp {
-        Footprint::Circle { radius, .. } if !(*radius > 0.0) => None,
+        Footprint::Circle { radius, .. } if radius.is_nan() || *radius <= 0.0 => None,
         Footprint::Polygon(ps) if ps.len() < 3 => None,
         _ => Some(fp),
     }

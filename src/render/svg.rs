@@ -118,7 +118,7 @@ fn item(out: &mut String, it: &Item) {
                 color_attrs(out, "stroke", Some(h.color));
                 let _ = write!(out, " stroke-width=\"{}\" stroke-linejoin=\"round\" paint-order=\"stroke\"", num(h.width));
             }
-            let _ = write!(out, ">{}</text>\n", escape(text));
+            let _ = writeln!(out, ">{}</text>", escape(text));
             return;
         }
     }

@@ -10,7 +10,7 @@ fn load(path: &str) -> LoadedScene {
 }
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("nudge-render-tests-{}", std::process::id()));
+    let dir = std::env::temp_dir().join("nudge-render-tests");
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }
@@ -54,12 +54,12 @@ fn push_one_plan(loaded: &LoadedScene) -> Plan {
     p
 }
 
-/// The body of the first `<g class="NAME"...>` group.
-fn group<'a>(svg: &'a str, name: &str) -> &'a str {
+/// The bodies of all `<g class="NAME"...>` groups, one after the other.
+fn group(svg: &str, name: &str) -> String {
     let open = format!("<g class=\"{name}\"");
-    let start = svg.find(&open).unwrap_or_else(|| panic!("no group {name} in\n{svg}"));
-    let body = &svg[start..];
-    &body[..body.find("</g>").unwrap()]
+    let bodies: Vec<&str> = svg.match_indices(&open).map(|(start, _)| &svg[start..start + svg[start..].find("</g>").unwrap()]).collect();
+    assert!(!bodies.is_empty(), "no group {name} in\n{svg}");
+    bodies.concat()
 }
 
 #[test]
@@ -250,4 +250,86 @@ fn write_samples() {
     }
     render_plan(&push_one, &plan, &dir.join("push_one_plan.gif"), &RenderOptions { width_px: 800, ..titled.clone() }).unwrap();
     render_plan(&two, &two_plan, &dir.join("two_boxes_wall_plan.gif"), &RenderOptions { width_px: 800, ..RenderOptions::default() }).unwrap();
+}
+
+/// A self-contained scene with every obstacle shape, a movable non-target object, a rotated
+/// rectangular goal and a round robot.
+fn shapes_scene() -> LoadedScene {
+    let xml = r#"<mujoco model="shapes">
+  <option timestep="0.002"/>
+  <worldbody>
+    <geom name="floor" type="plane" size="3 3 0.1" contype="1" conaffinity="1"/>
+    <site name="workspace" type="box" pos="0 0 0.001" size="0.8 0.5 0.001"/>
+    <site name="goal_puck" type="box" pos="0.5 0.25 0.001" euler="0 0 30" size="0.12 0.06 0.001"/>
+    <geom name="crate" type="box" pos="-0.45 0.25 0.05" euler="0 0 30" size="0.1 0.05 0.05" contype="3" conaffinity="3"/>
+    <geom name="post" type="cylinder" pos="0.0 0.3 0.05" size="0.04 0.05" contype="3" conaffinity="3"/>
+    <geom name="ball" type="sphere" pos="0.3 -0.3 0.05" size="0.05" contype="3" conaffinity="3"/>
+    <geom name="log" type="capsule" fromto="-0.5 -0.3 0.04 -0.2 -0.35 0.04" size="0.04" contype="3" conaffinity="3"/>
+    <geom name="pipe" type="cylinder" fromto="0.45 -0.1 0.03 0.65 -0.1 0.03" size="0.03" contype="3" conaffinity="3"/>
+    <body name="robot" pos="0 0 0.035">
+      <joint name="robot_x" type="slide" axis="1 0 0" damping="0.5"/>
+      <joint name="robot_y" type="slide" axis="0 1 0" damping="0.5"/>
+      <joint name="robot_yaw" type="hinge" axis="0 0 1" damping="0.01"/>
+      <geom name="disk" type="cylinder" size="0.05 0.025" mass="1" contype="2" conaffinity="2"/>
+    </body>
+    <body name="puck" pos="0.2 0.0 0.03">
+      <freejoint/>
+      <geom type="cylinder" size="0.04 0.03" mass="0.2" contype="3" conaffinity="3" priority="1"/>
+    </body>
+    <body name="brick" pos="-0.2 0.0 0.03" euler="0 0 20">
+      <freejoint/>
+      <geom type="box" size="0.06 0.03 0.03" mass="0.2" contype="3" conaffinity="3" priority="1"/>
+    </body>
+  </worldbody>
+  <actuator>
+    <velocity name="robot_vx" joint="robot_x" kv="40" ctrlrange="-0.6 0.6"/>
+    <velocity name="robot_vy" joint="robot_y" kv="40" ctrlrange="-0.6 0.6"/>
+    <velocity name="robot_vyaw" joint="robot_yaw" kv="0.3" ctrlrange="-1.4 1.4"/>
+  </actuator>
+</mujoco>
+"#;
+    let path = temp("shapes.xml");
+    std::fs::write(&path, xml).unwrap();
+    crate::scene::load(&path).expect("the test scene follows the conventions")
+}
+
+#[test]
+fn every_obstacle_shape_is_drawn_by_its_true_footprint() {
+    use footprint::Footprint;
+    let loaded = shapes_scene();
+    let shapes = footprint::SceneShapes::new(&loaded);
+    let by_name = |n: &str| {
+        let i = loaded.scene.obstacles.iter().position(|o| o.name == n).unwrap();
+        shapes.obstacles[i].clone()
+    };
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-6;
+    // The crate: a 20 x 10 cm rectangle turned by 30 degrees.
+    let Footprint::Polygon(c) = by_name("crate") else { panic!() };
+    assert_eq!(c.len(), 4);
+    let edge = (c[1][0] - c[0][0]).hypot(c[1][1] - c[0][1]);
+    assert!(close(edge, 0.2) || close(edge, 0.1), "edge {edge}");
+    let (lo, hi) = by_name("crate").bounds();
+    let (s, co) = (30f64.to_radians().sin(), 30f64.to_radians().cos());
+    assert!(close(hi[0] - lo[0], 2.0 * (0.1 * co + 0.05 * s)) && close(hi[1] - lo[1], 2.0 * (0.1 * s + 0.05 * co)));
+    // Upright cylinder and sphere: discs.
+    assert!(matches!(by_name("post"), Footprint::Circle { radius, center } if close(radius, 0.04) && close(center[1], 0.3)));
+    assert!(matches!(by_name("ball"), Footprint::Circle { radius, .. } if close(radius, 0.05)));
+    // The lying capsule: a stadium from (-0.5, -0.3) to (-0.2, -0.35), 4 cm radius.
+    let (lo, hi) = by_name("log").bounds();
+    assert!((lo[0] + 0.54).abs() < 1e-3 && (hi[0] + 0.16).abs() < 1e-3 && (lo[1] + 0.39).abs() < 1e-3 && (hi[1] + 0.26).abs() < 1e-3, "{lo:?} {hi:?}");
+    // The lying cylinder: a 20 x 6 cm rectangle.
+    let (lo, hi) = by_name("pipe").bounds();
+    assert!(close(lo[0], 0.45) && close(hi[0], 0.65) && close(lo[1], -0.13) && close(hi[1], -0.07), "{lo:?} {hi:?}");
+
+    let out = temp("shapes.svg");
+    render_scene(&loaded, &out, &RenderOptions::default()).unwrap();
+    let svg = std::fs::read_to_string(&out).unwrap();
+    let obstacles = group(&svg, "obstacles");
+    assert_eq!(obstacles.matches("<circle ").count(), 2, "{obstacles}");
+    assert_eq!(obstacles.matches("<polygon ").count() + obstacles.matches("<rect ").count(), 3, "{obstacles}");
+    // The rotated goal is a polygon, the non-target object is blue-grey, and both are named.
+    assert!(group(&svg, "goals").contains("<polygon "));
+    assert!(group(&svg, "objects").contains(&palette::MOVABLE.hex()));
+    assert!(svg.contains(">Movable object</text>") && svg.contains(">Static obstacle</text>"));
+    render_scene(&loaded, &temp("shapes.png"), &RenderOptions::default()).unwrap();
 }

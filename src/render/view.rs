@@ -49,7 +49,7 @@ impl View {
 
 /// The largest "nice" length (1, 2 or 5 times a power of ten) not above `target`.
 pub fn nice_length(target: f64) -> f64 {
-    if !(target > 0.0) || !target.is_finite() {
+    if !target.is_finite() || target <= 0.0 {
         return 1.0;
     }
     let p = 10f64.powf(target.log10().floor());

@@ -1,0 +1,61 @@
+use super::Outcome;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use nudge::datagen::{self, DatagenSettings, Ranges};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+#[derive(Args, Debug)]
+pub struct DatagenArgs {
+    /// The robot's MJCF include (e.g. mjcf/robots/gripper.xml).
+    #[arg(long)]
+    pub robot: PathBuf,
+    /// The actuators include (default: ../robot_actuators.xml from the robot's folder).
+    #[arg(long)]
+    pub actuators: Option<PathBuf>,
+    /// Number of interactions.
+    #[arg(long, default_value_t = 200_000)]
+    pub samples: usize,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Worker threads (default: all cores). The file does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Samples per object (one compiled model each).
+    #[arg(long, default_value_t = 50)]
+    pub chunk: usize,
+    /// Output file (.npz).
+    #[arg(long)]
+    pub out: PathBuf,
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+pub fn run(args: DatagenArgs) -> Result<Outcome, nudge::Error> {
+    if args.samples == 0 || args.chunk == 0 {
+        return Err(nudge::Error::Usage("--samples and --chunk must be at least 1".into()));
+    }
+    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+    let settings = DatagenSettings { robot: args.robot.clone(), actuators: args.actuators.clone(), samples: args.samples, seed: args.seed, threads, chunk: args.chunk, ranges: Ranges::default() };
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    let bar = (!args.quiet).then(|| {
+        let b = ProgressBar::new(args.samples as u64);
+        b.set_style(ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} samples ({per_sec}, eta {eta})").expect("valid").progress_chars("=> "));
+        b
+    });
+    let report = datagen::generate(&settings, &args.out, &stop, &|n| {
+        if let Some(b) = &bar {
+            b.set_position(n as u64);
+        }
+    })?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    eprintln!("wrote {} ({} samples, {} valid{})", args.out.display(), report.samples, report.valid, if report.interrupted { ", interrupted: the tasks finished before Ctrl-C" } else { "" });
+    Ok(if report.interrupted { Outcome::Failure("interrupted".into()) } else { Outcome::Success })
+}

@@ -1,0 +1,297 @@
+//! Training data for the learned guidance: robot-object interactions in an obstacle-free world
+//! (one robot, one object with random shape, mass and floor friction), each propagated through
+//! the same MuJoCo bridge as the planner, recorded in the object's initial frame.
+//!
+//! Sampling (documented ranges, `Ranges::default()`):
+//! - shape: a box (probability 0.6) with half-extents in [0.03, 0.08] m, else a cylinder of
+//!   radius [0.03, 0.07] m; half-height 0.03 m;
+//! - mass log-uniform in [0.05, 1.0] kg; sliding friction log-uniform in [0.05, 1.0] (covers
+//!   the shipped scenes and sliding objects);
+//! - robot: at a random bearing around the object, its pushing face 0–0.25 m from the object's
+//!   edge, facing the object within N(0, 0.6 rad) (20% of samples: uniform yaw), not touching it;
+//! - action: 70% aimed at the object (direction within N(0, 0.4 rad), speed in [0.1, 0.6] m/s),
+//!   30% uniform over the velocity limits; yaw rate uniform over its limits, scaled by 0.3 for
+//!   aimed actions; duration uniform in [0.05, 0.6] s.
+//!
+//! Samples come in tasks of `chunk` samples that share one object (one compiled model); task k
+//! draws from ChaCha8(seed) on stream k, so the file depends on the seed, not on the threads.
+
+pub mod npz;
+
+use crate::geometry::{wrap_angle, Pose2};
+use crate::guidance::simple::standard_normal;
+use crate::physics::{Action, Contact, MujocoPropagator, PropagationSettings, Propagator};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Ranges {
+    pub box_probability: f64,
+    pub box_half_extent: [f64; 2],
+    pub cylinder_radius: [f64; 2],
+    pub half_height: f64,
+    pub mass: [f64; 2],
+    pub friction: [f64; 2],
+    pub robot_gap: [f64; 2],
+    pub duration: [f64; 2],
+}
+
+impl Default for Ranges {
+    fn default() -> Self {
+        Ranges {
+            box_probability: 0.6,
+            box_half_extent: [0.03, 0.08],
+            cylinder_radius: [0.03, 0.07],
+            half_height: 0.03,
+            mass: [0.05, 1.0],
+            friction: [0.05, 1.0],
+            robot_gap: [0.0, 0.25],
+            duration: [0.05, 0.6],
+        }
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DatagenError {
+    #[error("{path}: {message}")]
+    Robot { path: PathBuf, message: String },
+    #[error(transparent)]
+    Scene(#[from] crate::scene::SceneError),
+    #[error("{path}: cannot write the data: {source}")]
+    Write { path: PathBuf, source: std::io::Error },
+}
+
+pub struct DatagenSettings {
+    pub robot: PathBuf,
+    /// The actuators include (default: `robot_actuators.xml` beside the robot's folder).
+    pub actuators: Option<PathBuf>,
+    pub samples: usize,
+    pub seed: u64,
+    pub threads: usize,
+    pub chunk: usize,
+    pub ranges: Ranges,
+}
+
+/// One task's rows.
+#[derive(Default)]
+struct Rows {
+    x_r: Vec<f64>,
+    nu: Vec<f64>,
+    u: Vec<f64>,
+    dx_o: Vec<f64>,
+    valid: Vec<bool>,
+}
+
+fn log_uniform(rng: &mut ChaCha8Rng, r: [f64; 2]) -> f64 {
+    (rng.gen_range(r[0].ln()..=r[1].ln())).exp()
+}
+
+fn world_xml(table: &Path, robot: &Path, actuators: &Path, object_geom: &str) -> String {
+    format!(
+        r#"<mujoco model="datagen">
+  <include file="{table}"/>
+  <worldbody>
+    <geom name="floor" type="plane" size="5 5 0.1" contype="1" conaffinity="1"/>
+    <site name="workspace" type="box" pos="0 0 0.001" size="3 3 0.001"/>
+    <include file="{robot}"/>
+    <body name="object" pos="0 0 0">
+      <freejoint/>
+      {object_geom}
+    </body>
+  </worldbody>
+  <include file="{actuators}"/>
+</mujoco>
+"#,
+        table = table.display(),
+        robot = robot.display(),
+        actuators = actuators.display()
+    )
+}
+
+fn run_task(settings: &DatagenSettings, paths: &(PathBuf, PathBuf, PathBuf), task: usize, count: usize) -> Result<Rows, DatagenError> {
+    let r = &settings.ranges;
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+    rng.set_stream(task as u64);
+    let mass = log_uniform(&mut rng, r.mass);
+    let friction = log_uniform(&mut rng, r.friction);
+    let geom = if rng.gen_bool(r.box_probability) {
+        let (hx, hy) = (rng.gen_range(r.box_half_extent[0]..=r.box_half_extent[1]), rng.gen_range(r.box_half_extent[0]..=r.box_half_extent[1]));
+        format!(r#"<geom class="object" type="box" size="{hx} {hy} {}" mass="{mass}" friction="{friction} 0.005 0.0001"/>"#, r.half_height)
+    } else {
+        let rad = rng.gen_range(r.cylinder_radius[0]..=r.cylinder_radius[1]);
+        format!(r#"<geom class="object" type="cylinder" size="{rad} {}" mass="{mass}" friction="{friction} 0.005 0.0001"/>"#, r.half_height)
+    };
+    let xml = world_xml(&paths.0, &paths.1, &paths.2, &geom);
+    let file = std::env::temp_dir().join(format!("nudge-datagen-{}-{task}.xml", std::process::id()));
+    std::fs::write(&file, xml).map_err(|source| DatagenError::Write { path: file.clone(), source })?;
+    let loaded = crate::scene::load(&file);
+    let _ = std::fs::remove_file(&file);
+    let loaded = loaded?;
+    let scene = loaded.scene.clone();
+    let props = scene.objects[0].properties;
+    let mut sim = MujocoPropagator::new(&loaded, PropagationSettings::default());
+    let mut qpos = scene.start_qpos.clone();
+    // The object at the origin, resting on the floor.
+    qpos[scene.objects[0].qpos_adr + 2] = r.half_height;
+    let dt = sim.timestep();
+    let limits = scene.robot.velocity_limits;
+    let mut rows = Rows::default();
+    for _ in 0..count {
+        // A robot pose near the object that does not touch it.
+        let mut robot = Pose2::default();
+        let mut start = None;
+        for _ in 0..50 {
+            let bearing: f64 = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
+            let dir = [bearing.cos(), bearing.sin()];
+            let extent = props.half_extents[0] * dir[0].abs() + props.half_extents[1] * dir[1].abs();
+            let dist = extent + scene.robot.push_face + rng.gen_range(r.robot_gap[0]..=r.robot_gap[1]);
+            let facing = bearing + std::f64::consts::PI;
+            let yaw = if rng.gen_bool(0.2) { rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI) } else { facing + 0.6 * standard_normal(&mut rng) };
+            robot = Pose2::new(dist * dir[0], dist * dir[1], wrap_angle(yaw));
+            scene.set_robot_pose(&robot, &mut qpos);
+            let s = sim.start_state(&qpos);
+            if sim.robot_contact(&s, &robot) == Contact::Free {
+                start = Some(s);
+                break;
+            }
+        }
+        let Some(start) = start else { continue };
+        let ctrl = if rng.gen_bool(0.7) {
+            let heading = (-robot.y).atan2(-robot.x) + 0.4 * standard_normal(&mut rng);
+            let speed = rng.gen_range(0.1..=0.6);
+            let yaw_rate = 0.3 * rng.gen_range(limits[2][0]..=limits[2][1]);
+            crate::guidance::ActionLimits { velocity: limits, duration: r.duration }.clamp_velocity([speed * heading.cos(), speed * heading.sin(), yaw_rate])
+        } else {
+            [rng.gen_range(limits[0][0]..=limits[0][1]), rng.gen_range(limits[1][0]..=limits[1][1]), rng.gen_range(limits[2][0]..=limits[2][1])]
+        };
+        let action = Action::from_duration(ctrl, rng.gen_range(r.duration[0]..=r.duration[1]), dt);
+        let p = sim.propagate(&start, &action);
+        rows.x_r.extend_from_slice(&[robot.x, robot.y, robot.yaw]);
+        rows.nu.extend_from_slice(&[props.half_extents[0], props.half_extents[1], props.mass, props.friction]);
+        rows.u.extend_from_slice(&[ctrl[0], ctrl[1], ctrl[2], action.duration(dt)]);
+        match p.outcome {
+            Ok(end) => {
+                let o = start.objects[0].relative(&end.objects[0]);
+                rows.dx_o.extend_from_slice(&[o.x, o.y, o.yaw]);
+                rows.valid.push(true);
+            }
+            Err(_) => {
+                rows.dx_o.extend_from_slice(&[0.0; 3]);
+                rows.valid.push(false);
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// What was written.
+pub struct DatagenReport {
+    pub samples: usize,
+    pub valid: usize,
+    pub interrupted: bool,
+}
+
+/// Generates the data set and writes it as `.npz` (see `train/README.md` for the layout).
+///
+/// # Errors
+/// A robot file that is missing or breaks the conventions, or an unwritable output.
+pub fn generate(settings: &DatagenSettings, out: &Path, stop: &AtomicBool, on_progress: &(dyn Fn(usize) + Sync)) -> Result<DatagenReport, DatagenError> {
+    let robot = settings.robot.canonicalize().map_err(|e| DatagenError::Robot { path: settings.robot.clone(), message: format!("cannot read the robot: {e}") })?;
+    let folder = robot.parent().and_then(Path::parent).map(Path::to_path_buf).unwrap_or_default();
+    let table = folder.join("table.xml");
+    let actuators = match &settings.actuators {
+        Some(a) => a.canonicalize().map_err(|e| DatagenError::Robot { path: a.clone(), message: format!("cannot read the actuators: {e}") })?,
+        None => folder.join("robot_actuators.xml"),
+    };
+    for f in [&table, &actuators] {
+        if !f.exists() {
+            return Err(DatagenError::Robot { path: settings.robot.clone(), message: format!("expected the shared part {} beside the robots folder", f.display()) });
+        }
+    }
+    let paths = (table, robot.clone(), actuators);
+    let chunk = settings.chunk.max(1);
+    let tasks = settings.samples.div_ceil(chunk);
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<Rows>>> = Mutex::new((0..tasks).map(|_| None).collect());
+    let first_error: Mutex<Option<DatagenError>> = Mutex::new(None);
+    std::thread::scope(|s| {
+        for _ in 0..settings.threads.max(1) {
+            s.spawn(|| loop {
+                if stop.load(Ordering::Relaxed) || first_error.lock().expect("lock").is_some() {
+                    break;
+                }
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                if k >= tasks {
+                    break;
+                }
+                let count = chunk.min(settings.samples - k * chunk);
+                match run_task(settings, &paths, k, count) {
+                    Ok(rows) => {
+                        results.lock().expect("lock")[k] = Some(rows);
+                        on_progress(done.fetch_add(count, Ordering::Relaxed) + count);
+                    }
+                    Err(e) => {
+                        *first_error.lock().expect("lock") = Some(e);
+                        break;
+                    }
+                }
+            });
+        }
+    });
+    if let Some(e) = first_error.into_inner().expect("lock") {
+        return Err(e);
+    }
+    // Keep the finished prefix of tasks, so an interrupted run is still a valid file.
+    let mut all = Rows::default();
+    let mut interrupted = false;
+    for r in results.into_inner().expect("lock") {
+        match r {
+            Some(r) => {
+                all.x_r.extend(r.x_r);
+                all.nu.extend(r.nu);
+                all.u.extend(r.u);
+                all.dx_o.extend(r.dx_o);
+                all.valid.extend(r.valid);
+            }
+            None => {
+                interrupted = true;
+                break;
+            }
+        }
+    }
+    let n = all.valid.len();
+    let meta = serde_json::json!({
+        "format": "nudge-data/1",
+        "robot": settings.robot.display().to_string(),
+        "robot_sha256": crate::plan::sha256_file(&robot).unwrap_or_default(),
+        "ranges": settings.ranges,
+        "mujoco_version": crate::plan::mujoco_version(),
+        "seed": settings.seed,
+        "samples": n,
+        "requested_samples": settings.samples,
+        "chunk": chunk,
+        "interrupted": interrupted,
+        "nudge_version": env!("CARGO_PKG_VERSION"),
+        "frames": "x_r, u (velocity) and dx_o are in the object's initial body frame",
+    });
+    let arrays = [
+        npz::Array::f64("x_r", &[n, 3], &all.x_r),
+        npz::Array::f64("nu", &[n, 4], &all.nu),
+        npz::Array::f64("u", &[n, 4], &all.u),
+        npz::Array::f64("dx_o", &[n, 3], &all.dx_o),
+        npz::Array::bool("valid", &all.valid),
+        npz::Array::string("meta", &meta.to_string()),
+    ];
+    let werr = |source| DatagenError::Write { path: out.to_path_buf(), source };
+    let tmp = out.with_extension("npz.partial");
+    let file = std::fs::File::create(&tmp).map_err(werr)?;
+    npz::write(std::io::BufWriter::new(file), &arrays).map_err(werr)?;
+    std::fs::rename(&tmp, out).map_err(werr)?;
+    Ok(DatagenReport { samples: n, valid: all.valid.iter().filter(|v| **v).count(), interrupted })
+}
