@@ -85,8 +85,7 @@ impl<'a> Figure<'a> {
     fn with_entries(loaded: &'a LoadedScene, opts: &RenderOptions, mut extra: Vec<LegendEntry>, top_strip: bool) -> Figure<'a> {
         let scene: &Scene = &loaded.scene;
         let shapes = SceneShapes::new(loaded);
-        // Sizes only depend on the width; build a provisional layout for the line width.
-        let line = Layout::new(&scene.workspace, opts.width_px, false, &[]).line;
+        let line = super::layout::line_width(opts.width_px);
         let mut entries = vec![LegendEntry::area("Robot", Some(palette::ROBOT), Some(Stroke::solid(palette::ROBOT.shade(0.35), line)))];
         if scene.objects.iter().any(|o| o.is_target()) {
             entries.push(LegendEntry::area("Target object", Some(palette::TARGET), Some(Stroke::solid(palette::TARGET.shade(0.35), line))));
@@ -288,7 +287,7 @@ pub fn scene_picture(loaded: &LoadedScene, qpos: &[f64], opts: &RenderOptions) -
 /// must fit the scene (checked by the caller).
 pub fn plan_picture(loaded: &LoadedScene, plan: &Plan, opts: &RenderOptions) -> Drawing {
     let scene: &Scene = &loaded.scene;
-    let line = Layout::new(&scene.workspace, opts.width_px, false, &[]).line;
+    let line = super::layout::line_width(opts.width_px);
     let kinds: Vec<ActionKind> = plan.actions.iter().map(|a| a.kind).collect();
     let mut extra = Vec::new();
     if !plan.actions.is_empty() {
@@ -354,7 +353,7 @@ pub struct Animation<'a> {
 impl<'a> Animation<'a> {
     pub fn new(loaded: &'a LoadedScene, plan: &Plan, opts: &RenderOptions) -> Animation<'a> {
         let scene: &Scene = &loaded.scene;
-        let line = Layout::new(&scene.workspace, opts.width_px, false, &[]).line;
+        let line = super::layout::line_width(opts.width_px);
         let kinds: Vec<ActionKind> = plan.actions.iter().map(|a| a.kind).collect();
         let extra = kinds_of(plan).into_iter().map(|k| LegendEntry::line(kind_label(k), kind_stroke(k, line))).collect();
         let fig = Figure::with_entries(loaded, opts, extra, true);

@@ -13,6 +13,11 @@ const FONT_PER_WIDTH: f64 = 1.0 / 48.0;
 /// Base line width as a fraction of the picture width.
 const LINE_PER_WIDTH: f64 = 1.0 / 520.0;
 
+/// The base line width of a picture `width_px` wide.
+pub fn line_width(width_px: u32) -> f64 {
+    (width_px as f64 * LINE_PER_WIDTH).max(0.75)
+}
+
 #[derive(Clone, Debug)]
 pub struct Layout {
     pub width: u32,
@@ -54,7 +59,7 @@ impl Layout {
     pub fn new(workspace: &Region, width_px: u32, top_strip: bool, entries: &[LegendEntry]) -> Layout {
         let w = width_px as f64;
         let font = (w * FONT_PER_WIDTH).max(8.0);
-        let line = (w * LINE_PER_WIDTH).max(0.75);
+        let line = line_width(width_px);
         let pad = 0.9 * font;
 
         let (lo, hi) = workspace.bounds();
