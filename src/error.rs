@@ -14,6 +14,8 @@ pub enum Error {
     #[error(transparent)]
     Override(#[from] OverrideError),
     #[error(transparent)]
+    Render(#[from] crate::render::RenderError),
+    #[error(transparent)]
     Datagen(#[from] crate::datagen::DatagenError),
     /// Valid syntax, invalid meaning (a flag value, an action string, a config entry).
     #[error("{0}")]

@@ -54,6 +54,8 @@ struct RobotReport {
     start: Pose2,
     velocity_limits: [[f64; 2]; 3],
     half_extents: [f64; 2],
+    push_face: f64,
+    signature: String,
 }
 
 /// Problems of the start state that make planning from it impossible.
@@ -85,7 +87,13 @@ pub fn run(args: InspectArgs) -> Result<Outcome, nudge::Error> {
         scene: &s.path,
         timestep: s.timestep,
         start_source: &s.start_source,
-        robot: RobotReport { start: s.start_robot, velocity_limits: s.robot.velocity_limits, half_extents: s.robot.half_extents },
+        robot: RobotReport {
+            start: s.start_robot,
+            velocity_limits: s.robot.velocity_limits,
+            half_extents: s.robot.half_extents,
+            push_face: s.robot.push_face,
+            signature: s.robot.signature.clone(),
+        },
         objects: s
             .objects
             .iter()

@@ -5,6 +5,7 @@ mod datagen;
 mod inspect;
 mod physics_args;
 mod plan;
+mod render;
 mod replay;
 mod simulate;
 
@@ -37,6 +38,8 @@ pub enum Command {
     Datagen(datagen::DatagenArgs),
     /// Measure the MuJoCo bridge: bare mj_step rate against propagate, side by side.
     BenchPhysics(bench_physics::BenchPhysicsArgs),
+    /// Draw a scene or a plan top-down (.svg, .png, or an animated .gif of a plan).
+    Render(render::RenderArgs),
     /// Re-simulate a plan and check that it reproduces (to 1e-9) and reaches every goal.
     Replay(replay::ReplayArgs),
 }
@@ -49,5 +52,6 @@ pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
         Command::Plan(a) => plan::run(a),
         Command::BenchPhysics(a) => bench_physics::run(a),
         Command::Datagen(a) => datagen::run(a),
+        Command::Render(a) => render::run(a),
     }
 }

@@ -113,7 +113,8 @@ fn world_xml(table: &Path, robot: &Path, actuators: &Path, object_geom: &str) ->
     )
 }
 
-fn run_task(settings: &DatagenSettings, paths: &(PathBuf, PathBuf, PathBuf), task: usize, count: usize) -> Result<Rows, DatagenError> {
+/// One task's rows and the signature of the robot as compiled.
+fn run_task(settings: &DatagenSettings, paths: &(PathBuf, PathBuf, PathBuf), task: usize, count: usize) -> Result<(Rows, String), DatagenError> {
     let r = &settings.ranges;
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     rng.set_stream(task as u64);
@@ -186,7 +187,7 @@ fn run_task(settings: &DatagenSettings, paths: &(PathBuf, PathBuf, PathBuf), tas
             }
         }
     }
-    Ok(rows)
+    Ok((rows, scene.robot.signature.clone()))
 }
 
 /// What was written.
@@ -219,6 +220,7 @@ pub fn generate(settings: &DatagenSettings, out: &Path, stop: &AtomicBool, on_pr
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<Rows>>> = Mutex::new((0..tasks).map(|_| None).collect());
+    let signature: Mutex<String> = Mutex::new(String::new());
     let first_error: Mutex<Option<DatagenError>> = Mutex::new(None);
     std::thread::scope(|s| {
         for _ in 0..settings.threads.max(1) {
@@ -232,8 +234,9 @@ pub fn generate(settings: &DatagenSettings, out: &Path, stop: &AtomicBool, on_pr
                 }
                 let count = chunk.min(settings.samples - k * chunk);
                 match run_task(settings, &paths, k, count) {
-                    Ok(rows) => {
+                    Ok((rows, sig)) => {
                         results.lock().expect("lock")[k] = Some(rows);
+                        *signature.lock().expect("lock") = sig;
                         on_progress(done.fetch_add(count, Ordering::Relaxed) + count);
                     }
                     Err(e) => {
@@ -269,7 +272,9 @@ pub fn generate(settings: &DatagenSettings, out: &Path, stop: &AtomicBool, on_pr
     let meta = serde_json::json!({
         "format": "nudge-data/1",
         "robot": settings.robot.display().to_string(),
+        "robot_name": robot.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
         "robot_sha256": crate::plan::sha256_file(&robot).unwrap_or_default(),
+        "robot_signature": signature.into_inner().expect("lock"),
         "ranges": settings.ranges,
         "mujoco_version": crate::plan::mujoco_version(),
         "seed": settings.seed,

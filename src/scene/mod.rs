@@ -48,6 +48,9 @@ pub struct Robot {
     /// x (robot frame) of the pushing face: the front of the geoms that cross the robot's
     /// centre line y = 0 (the palm of the gripper, the rim of the disk).
     pub push_face: f64,
+    /// sha256 of the robot's compiled geometry, masses and actuators: learned models record
+    /// the signature of the robot they were trained for, and are used only for that robot.
+    pub signature: String,
 }
 
 /// How a movable object is jointed.
@@ -450,6 +453,7 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
     }
     let start_robot = robot_pose_from_qpos(robot_qpos, [v.body_pos(robot_body)[0], v.body_pos(robot_body)[1]], &start_qpos);
     let start_objects = objects.iter().map(|o| o.pose_from_qpos(&start_qpos)).collect();
+    let signature = robot_signature(&v, robot_body, &robot_geoms, &actuators);
 
     Ok(Scene {
         path: path.to_path_buf(),
@@ -466,6 +470,7 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
             half_extents: robot_half,
             bbox_center: robot_center,
             push_face,
+            signature,
         },
         objects,
         obstacles,
@@ -590,6 +595,21 @@ fn object_floor_friction(v: &ModelView, geoms: &[usize], floors: &[usize]) -> f6
     } else {
         v.geom_friction(g)[0].max(v.geom_friction(f)[0])
     }
+}
+
+fn robot_signature(v: &ModelView, body: usize, geoms: &[usize], actuators: &[usize; 3]) -> String {
+    use sha2::{Digest, Sha256};
+    // Rounded so that a recompile of the same MJCF, or the same robot in another scene, agrees.
+    let r = |x: f64| format!("{:.6}", x);
+    let mut text = format!("mass {}\n", r(v.body_subtreemass(body)[0]));
+    for &g in geoms {
+        let (s, p, q) = (v.geom_size(g), v.geom_pos(g), v.geom_quat(g));
+        text += &format!("geom {} {} {} {}\n", v.geom_type(g)[0], s.iter().map(|x| r(*x)).collect::<Vec<_>>().join(" "), p.iter().map(|x| r(*x)).collect::<Vec<_>>().join(" "), q.iter().map(|x| r(*x)).collect::<Vec<_>>().join(" "));
+    }
+    for &a in actuators {
+        text += &format!("actuator {} {} {}\n", r(v.actuator_gainprm(a)[0]), r(v.actuator_ctrlrange(a)[0]), r(v.actuator_ctrlrange(a)[1]));
+    }
+    Sha256::digest(text.as_bytes()).iter().map(|b| format!("{b:02x}")).collect()
 }
 
 pub fn geom_type_name(t: i32) -> &'static str {
