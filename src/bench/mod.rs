@@ -1,4 +1,9 @@
 //! Benchmarks that report ratios measured side by side in one run, and counts noise cannot
-//! touch (steps, propagations).
+//! touch (steps, propagations): the bridge's overhead (`physics`) and planner trials
+//! (`run`, `record`).
 
 pub mod physics;
+pub mod record;
+pub mod run;
+pub mod wilson;
+pub mod io;

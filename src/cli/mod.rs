@@ -1,5 +1,6 @@
 //! Command-line arguments, parsed once into validated settings, and the commands.
 
+mod bench;
 mod bench_physics;
 mod datagen;
 mod inspect;
@@ -36,6 +37,8 @@ pub enum Command {
     Plan(plan::PlanArgs),
     /// Generate training data: robot-object pushes in an obstacle-free world (.npz).
     Datagen(datagen::DatagenArgs),
+    /// Benchmark planners: trials, records, reports.
+    Bench(bench::BenchArgs),
     /// Measure the MuJoCo bridge: bare mj_step rate against propagate, side by side.
     BenchPhysics(bench_physics::BenchPhysicsArgs),
     /// Draw a scene or a plan top-down (.svg, .png, or an animated .gif of a plan).
@@ -52,6 +55,7 @@ pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
         Command::Plan(a) => plan::run(a),
         Command::BenchPhysics(a) => bench_physics::run(a),
         Command::Datagen(a) => datagen::run(a),
+        Command::Bench(a) => bench::run(a),
         Command::Render(a) => render::run(a),
     }
 }

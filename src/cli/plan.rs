@@ -1,7 +1,6 @@
 use super::{Outcome, PhysicsArgs};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use nudge::guidance::simple::{SimpleGenerator, SimplePolicy};
 use nudge::physics::MujocoPropagator;
 use nudge::plan::{self, Plan, PlanAction};
 use nudge::planner::{self, Algorithm, Guidance, PlannerParams, Progress};
@@ -107,17 +106,8 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
         return Err(nudge::Error::Usage(format!("{}: invalid start state: {p}", args.scene.display())));
     }
     let sha = plan::sha256_file(&args.scene).map_err(|e| nudge::Error::Io { path: args.scene.clone(), message: e.to_string() })?;
-    let mut generator = SimpleGenerator::new(scene.robot.push_face);
-    let mut policy = SimplePolicy;
-    let guidance = match args.guidance.as_str() {
-        "simple" => Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy },
-        "learned" => {
-            return Err(nudge::Error::Usage(format!(
-                "--guidance learned: no trained models are available for this robot yet (models/ holds none); use --guidance simple"
-            )))
-        }
-        other => return Err(nudge::Error::Usage(format!("--guidance '{other}': expected simple or learned"))),
-    };
+    let (mut generator, mut policy) = nudge::guidance::build(&args.guidance, &scene).map_err(nudge::Error::Usage)?;
+    let guidance = Guidance { name: args.guidance.clone(), generator: generator.as_mut(), policy: policy.as_mut() };
 
     let stop = Arc::new(AtomicBool::new(false));
     {

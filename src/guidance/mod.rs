@@ -4,6 +4,8 @@
 
 pub mod simple;
 
+use crate::scene::Scene;
+
 use crate::geometry::Pose2;
 use crate::scene::PhysicalProperties;
 use rand::RngCore;
@@ -70,4 +72,16 @@ pub trait Policy {
     fn action(&mut self, robot: &Pose2, query: &ObjectQuery, limits: &ActionLimits) -> Command;
 
     fn name(&self) -> &str;
+}
+
+/// Builds the named guidance for a scene's robot: `simple`, or `learned` (not yet available).
+///
+/// # Errors
+/// An unknown name, or learned guidance without models for this robot.
+pub fn build(name: &str, scene: &Scene) -> Result<(Box<dyn Generator + Send>, Box<dyn Policy + Send>), String> {
+    match name {
+        "simple" => Ok((Box::new(simple::SimpleGenerator::new(scene.robot.push_face)), Box::new(simple::SimplePolicy))),
+        "learned" => Err("--guidance learned: no trained models are available for this robot yet (models/ holds none); use --guidance simple".into()),
+        other => Err(format!("--guidance '{other}': expected simple or learned")),
+    }
 }

@@ -118,6 +118,7 @@ impl<'a> Search<'a> {
     pub fn found_at(&mut self, iteration: u64) {
         if self.solution.is_some() && self.stats.first_solution_iteration.is_none() {
             self.stats.first_solution_iteration = Some(iteration + 1);
+            self.stats.first_solution_time_s = Some(self.started.elapsed().as_secs_f64());
         }
     }
 

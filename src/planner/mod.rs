@@ -22,6 +22,7 @@ use tree::EdgeStep;
 pub struct Stats {
     pub iterations: u64,
     pub first_solution_iteration: Option<u64>,
+    pub first_solution_time_s: Option<f64>,
     pub propagations: u64,
     pub invalid_propagations: u64,
     pub mj_steps: u64,

@@ -1,0 +1,740 @@
+//! Reading and writing trial records: CSV and JSON lines, chosen by the file's extension.
+//!
+//! * CSV (`.csv`): RFC 4180 — a header of the [`TrialRecord`] field names in declaration order
+//!   ([`CSV_FIELDS`]), one record per row, fields quoted only when they hold a comma, a quote or
+//!   a line break; `first_solution_iteration` and `first_solution_time_s` are empty when `None`,
+//!   booleans are `true`/`false`, `exit_reason` is snake case (`time_limit`), floats are
+//!   written in Rust's shortest round-trip form (reading them back gives the same bits).
+//!   Reading accepts the columns in any order but requires every field exactly once.
+//! * JSON lines (`.jsonl`): one `serde_json` object per line; blank lines are skipped.
+//!   [`append_jsonl`] appends one line and flushes it, so an interrupted benchmark keeps every
+//!   finished trial. JSON has no NaN or infinity, so writing a record with a non-finite float
+//!   is refused ([`RecordIoError::NonFinite`]) rather than silently written as `null`.
+//!
+//! [`merge`] combines record files: duplicates of a (scene, configuration, trial) key are fine
+//! when identical, an error when they differ — except that a finished trial supersedes an
+//! `interrupted` record of the same key (the trial was re-run after a Ctrl-C).
+
+use super::record::{ExitReason, TrialRecord};
+use std::collections::BTreeMap;
+use std::fs::OpenOptions;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Why records could not be read, written or merged; every variant names the file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RecordIoError {
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: unsupported record file (the extension must be .csv or .jsonl)")]
+    UnsupportedExtension { path: PathBuf },
+    #[error("{path}:{line}: {message}")]
+    Parse { path: PathBuf, line: usize, message: String },
+    #[error("{path}: record (scene {scene}, configuration {configuration}, trial {trial}): {field} is {value}, which JSON cannot hold")]
+    NonFinite { path: PathBuf, scene: String, configuration: String, trial: u32, field: &'static str, value: f64 },
+    #[error(
+        "conflicting records for (scene {scene}, configuration {configuration}, trial {trial}): {first_path}:{first_line} and {second_path}:{second_line} differ ({fields})"
+    )]
+    Conflict {
+        scene: String,
+        configuration: String,
+        trial: u32,
+        first_path: PathBuf,
+        first_line: usize,
+        second_path: PathBuf,
+        second_line: usize,
+        /// The fields that differ, comma-separated.
+        fields: String,
+    },
+}
+
+/// The record file formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RecordFormat {
+    Csv,
+    JsonLines,
+}
+
+impl RecordFormat {
+    /// The format of `path` from its extension (case-insensitive): `.csv` or `.jsonl`.
+    ///
+    /// # Errors
+    /// [`RecordIoError::UnsupportedExtension`] otherwise.
+    pub fn of(path: &Path) -> Result<RecordFormat, RecordIoError> {
+        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+            Some("csv") => Ok(RecordFormat::Csv),
+            Some("jsonl") => Ok(RecordFormat::JsonLines),
+            _ => Err(RecordIoError::UnsupportedExtension { path: path.into() }),
+        }
+    }
+}
+
+/// The [`TrialRecord`] field names in declaration order: the CSV header.
+pub const CSV_FIELDS: [&str; 25] = [
+    "scene",
+    "configuration",
+    "algorithm",
+    "guidance",
+    "trial",
+    "seed",
+    "max_iterations",
+    "time_cap_s",
+    "solved",
+    "first_solution_iteration",
+    "first_solution_time_s",
+    "iterations",
+    "propagations",
+    "mj_steps",
+    "nodes",
+    "slices",
+    "plan_actions_before_shortcut",
+    "plan_actions",
+    "plan_duration_before_shortcut",
+    "plan_duration",
+    "planning_time_s",
+    "physics_time_s",
+    "guidance_time_s",
+    "physics_share",
+    "exit_reason",
+];
+
+/// The snake-case name of an exit reason (as serde writes it).
+pub fn exit_reason_name(e: ExitReason) -> &'static str {
+    match e {
+        ExitReason::Solved => "solved",
+        ExitReason::Iterations => "iterations",
+        ExitReason::TimeLimit => "time_limit",
+        ExitReason::Interrupted => "interrupted",
+    }
+}
+
+/// The exit reason of a snake-case name.
+pub fn parse_exit_reason(s: &str) -> Option<ExitReason> {
+    Some(match s {
+        "solved" => ExitReason::Solved,
+        "iterations" => ExitReason::Iterations,
+        "time_limit" => ExitReason::TimeLimit,
+        "interrupted" => ExitReason::Interrupted,
+        _ => return None,
+    })
+}
+
+/// The record's values in [`CSV_FIELDS`] order, unquoted.
+fn csv_values(r: &TrialRecord) -> [String; 25] {
+    let f = |v: f64| format!("{v}");
+    [
+        r.scene.clone(),
+        r.configuration.clone(),
+        r.algorithm.clone(),
+        r.guidance.clone(),
+        r.trial.to_string(),
+        r.seed.to_string(),
+        r.max_iterations.to_string(),
+        f(r.time_cap_s),
+        r.solved.to_string(),
+        r.first_solution_iteration.map(|v| v.to_string()).unwrap_or_default(),
+        r.first_solution_time_s.map(f).unwrap_or_default(),
+        r.iterations.to_string(),
+        r.propagations.to_string(),
+        r.mj_steps.to_string(),
+        r.nodes.to_string(),
+        r.slices.to_string(),
+        r.plan_actions_before_shortcut.to_string(),
+        r.plan_actions.to_string(),
+        f(r.plan_duration_before_shortcut),
+        f(r.plan_duration),
+        f(r.planning_time_s),
+        f(r.physics_time_s),
+        f(r.guidance_time_s),
+        f(r.physics_share),
+        exit_reason_name(r.exit_reason).into(),
+    ]
+}
+
+/// The float fields of a record, by name.
+fn float_fields(r: &TrialRecord) -> [(&'static str, f64); 8] {
+    [
+        ("time_cap_s", r.time_cap_s),
+        ("first_solution_time_s", r.first_solution_time_s.unwrap_or(0.0)),
+        ("plan_duration_before_shortcut", r.plan_duration_before_shortcut),
+        ("plan_duration", r.plan_duration),
+        ("planning_time_s", r.planning_time_s),
+        ("physics_time_s", r.physics_time_s),
+        ("guidance_time_s", r.guidance_time_s),
+        ("physics_share", r.physics_share),
+    ]
+}
+
+fn csv_quote(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// Records as CSV text (header line, then one row per record, `\n` line ends).
+pub fn to_csv(records: &[TrialRecord]) -> String {
+    let mut out = CSV_FIELDS.join(",");
+    out.push('\n');
+    for r in records {
+        let row: Vec<String> = csv_values(r).iter().map(|v| csv_quote(v)).collect();
+        out.push_str(&row.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+/// Splits CSV text into rows of fields, each with the (1-based) line its row starts on.
+fn csv_rows(text: &str) -> Result<Vec<(usize, Vec<String>)>, (usize, String)> {
+    let mut rows = Vec::new();
+    let mut chars = text.chars().peekable();
+    let mut line = 1;
+    loop {
+        // Skip blank lines between rows.
+        while let Some(&c) = chars.peek() {
+            if c == '\n' {
+                line += 1;
+                chars.next();
+            } else if c == '\r' {
+                chars.next();
+            } else {
+                break;
+            }
+        }
+        if chars.peek().is_none() {
+            return Ok(rows);
+        }
+        let start = line;
+        let mut fields = Vec::new();
+        let mut field = String::new();
+        let mut quoted = false;
+        let mut after_quote = false;
+        loop {
+            let Some(c) = chars.next() else {
+                if quoted {
+                    return Err((start, "unterminated quoted field".into()));
+                }
+                fields.push(std::mem::take(&mut field));
+                break;
+            };
+            if quoted {
+                match c {
+                    '"' if chars.peek() == Some(&'"') => {
+                        chars.next();
+                        field.push('"');
+                    }
+                    '"' => {
+                        quoted = false;
+                        after_quote = true;
+                    }
+                    '\n' => {
+                        line += 1;
+                        field.push(c);
+                    }
+                    c => field.push(c),
+                }
+                continue;
+            }
+            match c {
+                ',' => {
+                    fields.push(std::mem::take(&mut field));
+                    after_quote = false;
+                }
+                '\n' => {
+                    line += 1;
+                    fields.push(std::mem::take(&mut field));
+                    break;
+                }
+                '\r' if chars.peek() == Some(&'\n') => {}
+                '"' if field.is_empty() && !after_quote => quoted = true,
+                c if after_quote => return Err((line, format!("unexpected '{c}' after a closing quote"))),
+                '"' => return Err((line, "a quote inside an unquoted field".into())),
+                c => field.push(c),
+            }
+        }
+        rows.push((start, fields));
+    }
+}
+
+fn parse_field<T: std::str::FromStr>(row: &BTreeMap<&str, &str>, name: &str) -> Result<T, String>
+where
+    T::Err: std::fmt::Display,
+{
+    let v = row[name];
+    v.parse::<T>().map_err(|e| format!("{name} = '{v}': {e}"))
+}
+
+fn parse_optional<T: std::str::FromStr>(row: &BTreeMap<&str, &str>, name: &str) -> Result<Option<T>, String>
+where
+    T::Err: std::fmt::Display,
+{
+    if row[name].is_empty() {
+        Ok(None)
+    } else {
+        parse_field(row, name).map(Some)
+    }
+}
+
+fn record_from_row(row: &BTreeMap<&str, &str>) -> Result<TrialRecord, String> {
+    let s = |name: &str| row[name].to_string();
+    let exit = row["exit_reason"];
+    Ok(TrialRecord {
+        scene: s("scene"),
+        configuration: s("configuration"),
+        algorithm: s("algorithm"),
+        guidance: s("guidance"),
+        trial: parse_field(row, "trial")?,
+        seed: parse_field(row, "seed")?,
+        max_iterations: parse_field(row, "max_iterations")?,
+        time_cap_s: parse_field(row, "time_cap_s")?,
+        solved: parse_field(row, "solved")?,
+        first_solution_iteration: parse_optional(row, "first_solution_iteration")?,
+        first_solution_time_s: parse_optional(row, "first_solution_time_s")?,
+        iterations: parse_field(row, "iterations")?,
+        propagations: parse_field(row, "propagations")?,
+        mj_steps: parse_field(row, "mj_steps")?,
+        nodes: parse_field(row, "nodes")?,
+        slices: parse_field(row, "slices")?,
+        plan_actions_before_shortcut: parse_field(row, "plan_actions_before_shortcut")?,
+        plan_actions: parse_field(row, "plan_actions")?,
+        plan_duration_before_shortcut: parse_field(row, "plan_duration_before_shortcut")?,
+        plan_duration: parse_field(row, "plan_duration")?,
+        planning_time_s: parse_field(row, "planning_time_s")?,
+        physics_time_s: parse_field(row, "physics_time_s")?,
+        guidance_time_s: parse_field(row, "guidance_time_s")?,
+        physics_share: parse_field(row, "physics_share")?,
+        exit_reason: parse_exit_reason(exit)
+            .ok_or_else(|| format!("exit_reason = '{exit}': expected solved, iterations, time_limit or interrupted"))?,
+    })
+}
+
+/// Records with the (1-based) line each starts on.
+pub type Located = Vec<(usize, TrialRecord)>;
+
+/// Parses CSV text; `path` only names the source in errors.
+///
+/// # Errors
+/// [`RecordIoError::Parse`] with the line for a missing, unknown or repeated column, a row
+/// with the wrong number of fields or a value that does not parse.
+pub fn parse_csv(text: &str, path: &Path) -> Result<Located, RecordIoError> {
+    let err = |line: usize, message: String| RecordIoError::Parse { path: path.into(), line, message };
+    let rows = csv_rows(text).map_err(|(line, m)| err(line, m))?;
+    let Some(((hline, header), body)) = rows.split_first() else {
+        return Err(err(1, "empty file: expected a header line".into()));
+    };
+    for (i, h) in header.iter().enumerate() {
+        if !CSV_FIELDS.contains(&h.as_str()) {
+            return Err(err(*hline, format!("unknown column '{h}'")));
+        }
+        if header[..i].contains(h) {
+            return Err(err(*hline, format!("column '{h}' appears twice")));
+        }
+    }
+    if let Some(missing) = CSV_FIELDS.iter().find(|f| !header.iter().any(|h| h == *f)) {
+        return Err(err(*hline, format!("missing column '{missing}'")));
+    }
+    let mut out = Vec::with_capacity(body.len());
+    for (line, fields) in body {
+        if fields.len() != header.len() {
+            return Err(err(*line, format!("{} fields, the header has {}", fields.len(), header.len())));
+        }
+        let row: BTreeMap<&str, &str> = header.iter().map(String::as_str).zip(fields.iter().map(String::as_str)).collect();
+        out.push((*line, record_from_row(&row).map_err(|m| err(*line, m))?));
+    }
+    Ok(out)
+}
+
+/// Parses JSON lines; `path` only names the source in errors. Blank lines are skipped.
+///
+/// # Errors
+/// [`RecordIoError::Parse`] with the line of the first line that is not a record.
+pub fn parse_jsonl(text: &str, path: &Path) -> Result<Located, RecordIoError> {
+    let mut out = Vec::new();
+    for (i, l) in text.lines().enumerate() {
+        if l.trim().is_empty() {
+            continue;
+        }
+        let r: TrialRecord = serde_json::from_str(l).map_err(|e| RecordIoError::Parse { path: path.into(), line: i + 1, message: e.to_string() })?;
+        out.push((i + 1, r));
+    }
+    Ok(out)
+}
+
+fn read_text(path: &Path) -> Result<String, RecordIoError> {
+    std::fs::read_to_string(path).map_err(|source| RecordIoError::Io { path: path.into(), source })
+}
+
+/// Reads a record file with the lines its records start on (format by extension).
+///
+/// # Errors
+/// As [`read_records`].
+pub fn read_located(path: &Path) -> Result<Located, RecordIoError> {
+    let format = RecordFormat::of(path)?;
+    let text = read_text(path)?;
+    match format {
+        RecordFormat::Csv => parse_csv(&text, path),
+        RecordFormat::JsonLines => parse_jsonl(&text, path),
+    }
+}
+
+/// Reads a `.csv` or `.jsonl` record file, in file order.
+///
+/// # Errors
+/// [`RecordIoError::UnsupportedExtension`], [`RecordIoError::Io`] and [`RecordIoError::Parse`]
+/// (with the line).
+pub fn read_records(path: &Path) -> Result<Vec<TrialRecord>, RecordIoError> {
+    Ok(read_located(path)?.into_iter().map(|(_, r)| r).collect())
+}
+
+fn check_finite(path: &Path, r: &TrialRecord) -> Result<(), RecordIoError> {
+    match float_fields(r).into_iter().find(|(_, v)| !v.is_finite()) {
+        None => Ok(()),
+        Some((field, value)) => Err(RecordIoError::NonFinite {
+            path: path.into(),
+            scene: r.scene.clone(),
+            configuration: r.configuration.clone(),
+            trial: r.trial,
+            field,
+            value,
+        }),
+    }
+}
+
+/// One record as a JSON line (with the trailing `\n`).
+fn json_line(r: &TrialRecord) -> String {
+    let mut s = serde_json::to_string(r).expect("a TrialRecord always serialises");
+    s.push('\n');
+    s
+}
+
+/// Records as JSON lines text.
+///
+/// # Errors
+/// [`RecordIoError::NonFinite`] (naming `path`) for a record with a NaN or infinite float.
+pub fn to_jsonl(records: &[TrialRecord], path: &Path) -> Result<String, RecordIoError> {
+    let mut out = String::new();
+    for r in records {
+        check_finite(path, r)?;
+        out.push_str(&json_line(r));
+    }
+    Ok(out)
+}
+
+/// Writes records to a new (or truncated) `.csv` or `.jsonl` file.
+///
+/// # Errors
+/// [`RecordIoError::UnsupportedExtension`], [`RecordIoError::NonFinite`] (JSON lines only) and
+/// [`RecordIoError::Io`].
+pub fn write_records(path: &Path, records: &[TrialRecord]) -> Result<(), RecordIoError> {
+    let text = match RecordFormat::of(path)? {
+        RecordFormat::Csv => to_csv(records),
+        RecordFormat::JsonLines => to_jsonl(records, path)?,
+    };
+    std::fs::write(path, text).map_err(|source| RecordIoError::Io { path: path.into(), source })
+}
+
+/// Appends one record as a JSON line to `path` (created if missing) and flushes it to the
+/// operating system, so the line survives the process being interrupted. The line goes out in
+/// one `write_all`, so concurrent appenders holding the same lock never interleave.
+///
+/// # Errors
+/// [`RecordIoError::NonFinite`] and [`RecordIoError::Io`].
+pub fn append_jsonl(path: &Path, record: &TrialRecord) -> Result<(), RecordIoError> {
+    check_finite(path, record)?;
+    let io = |source| RecordIoError::Io { path: path.into(), source };
+    let mut f = OpenOptions::new().create(true).append(true).open(path).map_err(io)?;
+    f.write_all(json_line(record).as_bytes()).map_err(io)?;
+    f.flush().map_err(io)?;
+    f.sync_data().map_err(io)
+}
+
+/// The identity of a trial: (scene, configuration, trial).
+pub type TrialKey = (String, String, u32);
+
+pub fn key(r: &TrialRecord) -> TrialKey {
+    (r.scene.clone(), r.configuration.clone(), r.trial)
+}
+
+/// Names of the fields two records differ in.
+pub fn differing_fields(a: &TrialRecord, b: &TrialRecord) -> Vec<&'static str> {
+    let (va, vb) = (csv_values(a), csv_values(b));
+    CSV_FIELDS.iter().zip(va.iter().zip(vb.iter())).filter(|(_, (x, y))| x != y).map(|(f, _)| *f).collect()
+}
+
+/// Merges records from several sources (each a path, naming it in errors, and its located
+/// records): de-duplicated by (scene, configuration, trial) and sorted by that key.
+///
+/// # Errors
+/// [`RecordIoError::Conflict`] naming the key and both places when two records of a key differ
+/// (unless exactly one of them is `interrupted`: the finished one is kept).
+pub fn merge_located(sources: Vec<(PathBuf, Located)>) -> Result<Vec<TrialRecord>, RecordIoError> {
+    let mut by_key: BTreeMap<TrialKey, (PathBuf, usize, TrialRecord)> = BTreeMap::new();
+    for (path, records) in sources {
+        for (line, r) in records {
+            let k = key(&r);
+            match by_key.get_mut(&k) {
+                None => {
+                    by_key.insert(k, (path.clone(), line, r));
+                }
+                Some((p0, l0, r0)) => {
+                    if *r0 == r {
+                        continue;
+                    }
+                    let interrupted = |x: &TrialRecord| x.exit_reason == ExitReason::Interrupted;
+                    match (interrupted(r0), interrupted(&r)) {
+                        (true, false) => {
+                            (*p0, *l0, *r0) = (path.clone(), line, r);
+                        }
+                        (false, true) => {}
+                        _ => {
+                            return Err(RecordIoError::Conflict {
+                                fields: differing_fields(r0, &r).join(", "),
+                                scene: k.0,
+                                configuration: k.1,
+                                trial: k.2,
+                                first_path: p0.clone(),
+                                first_line: *l0,
+                                second_path: path.clone(),
+                                second_line: line,
+                            })
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(by_key.into_values().map(|(_, _, r)| r).collect())
+}
+
+/// Reads and merges record files (`.csv` and `.jsonl` may be mixed): see [`merge_located`].
+///
+/// # Errors
+/// Any error of [`read_records`], and [`RecordIoError::Conflict`].
+pub fn merge<P: AsRef<Path>>(inputs: &[P]) -> Result<Vec<TrialRecord>, RecordIoError> {
+    let mut sources = Vec::with_capacity(inputs.len());
+    for p in inputs {
+        let p = p.as_ref();
+        sources.push((p.to_path_buf(), read_located(p)?));
+    }
+    merge_located(sources)
+}
+
+/// Merges records already in memory (sources unnamed in conflict errors: `<memory>`).
+///
+/// # Errors
+/// [`RecordIoError::Conflict`].
+pub fn merge_records(records: impl IntoIterator<Item = TrialRecord>) -> Result<Vec<TrialRecord>, RecordIoError> {
+    let located: Located = records.into_iter().enumerate().map(|(i, r)| (i + 1, r)).collect();
+    merge_located(vec![(PathBuf::from("<memory>"), located)])
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// A record with every field distinct, for tests across the bench modules.
+    pub(crate) fn sample(scene: &str, configuration: &str, trial: u32) -> TrialRecord {
+        let (algorithm, guidance) = configuration.split_once(':').unwrap_or((configuration, "none"));
+        TrialRecord {
+            scene: scene.into(),
+            configuration: configuration.into(),
+            algorithm: algorithm.into(),
+            guidance: guidance.into(),
+            trial,
+            seed: 0xDEAD_BEEF_0000_0000 + trial as u64,
+            max_iterations: 10_000,
+            time_cap_s: 600.0,
+            solved: true,
+            first_solution_iteration: Some(1234 + trial as u64),
+            first_solution_time_s: Some(12.345678901234567),
+            iterations: 1234 + trial as u64,
+            propagations: 5000,
+            mj_steps: 1_000_000,
+            nodes: 800,
+            slices: 40,
+            plan_actions_before_shortcut: 17,
+            plan_actions: 9,
+            plan_duration_before_shortcut: 8.5,
+            plan_duration: 4.25,
+            planning_time_s: 20.1,
+            physics_time_s: 16.0,
+            guidance_time_s: 0.1 + 0.2,
+            physics_share: 0.8,
+            exit_reason: ExitReason::Solved,
+        }
+    }
+
+    fn unsolved(scene: &str, configuration: &str, trial: u32) -> TrialRecord {
+        TrialRecord {
+            solved: false,
+            first_solution_iteration: None,
+            first_solution_time_s: None,
+            iterations: 10_000,
+            exit_reason: ExitReason::Iterations,
+            ..sample(scene, configuration, trial)
+        }
+    }
+
+    fn tmp(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("nudge-bench-io-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join(name);
+        let _ = std::fs::remove_file(&p);
+        p
+    }
+
+    #[test]
+    fn csv_header_is_the_struct_fields_in_declaration_order() {
+        let r = sample("s", "rrt", 0);
+        let v = serde_json::to_value(&r).unwrap();
+        assert_eq!(v.as_object().unwrap().len(), CSV_FIELDS.len(), "TrialRecord gained or lost a field");
+        // serde_json writes struct fields in declaration order.
+        let json = serde_json::to_string(&r).unwrap();
+        let positions: Vec<usize> = CSV_FIELDS.iter().map(|f| json.find(&format!("\"{f}\":")).unwrap_or_else(|| panic!("no field {f}"))).collect();
+        assert!(positions.windows(2).all(|w| w[0] < w[1]), "CSV_FIELDS out of declaration order");
+        assert!(to_csv(&[]).starts_with("scene,configuration,algorithm,guidance,trial,seed,"));
+    }
+
+    #[test]
+    fn csv_round_trip_is_exact_and_none_is_empty() {
+        let mut weird = sample("a,b \"quoted\"", "slice-rrt:learned", 3);
+        weird.guidance = "line\nbreak".into();
+        weird.physics_share = 1.0 / 3.0;
+        weird.time_cap_s = 1e-300;
+        let records = vec![sample("slalom", "slice-rrt:learned", 0), unsolved("slalom", "rrt", 1), weird];
+        let text = to_csv(&records);
+        let row = text.lines().nth(2).unwrap();
+        assert!(row.contains(",false,,,10000,"), "None not empty: {row}");
+        assert!(row.ends_with(",iterations"));
+        let back: Vec<TrialRecord> = parse_csv(&text, Path::new("x.csv")).unwrap().into_iter().map(|(_, r)| r).collect();
+        assert_eq!(back, records);
+        // CRLF line ends read the same.
+        let crlf = text.replace('\n', "\r\n").replace("line\r\nbreak", "line\nbreak");
+        let back: Vec<TrialRecord> = parse_csv(&crlf, Path::new("x.csv")).unwrap().into_iter().map(|(_, r)| r).collect();
+        assert_eq!(back, records);
+    }
+
+    #[test]
+    fn csv_columns_in_any_order() {
+        let r = sample("s", "rrt", 2);
+        let mut idx: Vec<usize> = (0..CSV_FIELDS.len()).collect();
+        idx.reverse();
+        let vals = csv_values(&r);
+        let header: Vec<&str> = idx.iter().map(|&i| CSV_FIELDS[i]).collect();
+        let row: Vec<String> = idx.iter().map(|&i| csv_quote(&vals[i])).collect();
+        let text = format!("{}\n{}\n", header.join(","), row.join(","));
+        assert_eq!(parse_csv(&text, Path::new("r.csv")).unwrap()[0].1, r);
+    }
+
+    #[test]
+    fn csv_errors_name_file_and_line() {
+        let good = to_csv(&[sample("s", "rrt", 0), sample("s", "rrt", 1)]);
+        let bad = good.replace(",solved\n", ",exploded\n");
+        let e = parse_csv(&bad, Path::new("runs.csv")).unwrap_err();
+        assert!(matches!(e, RecordIoError::Parse { line: 2, .. }), "{e}");
+        assert!(e.to_string().starts_with("runs.csv:2: exit_reason = 'exploded'"), "{e}");
+
+        let mut lines: Vec<String> = good.lines().map(String::from).collect();
+        lines[2] = lines[2].replacen(",1,", ",one,", 1);
+        let e = parse_csv(&lines.join("\n"), Path::new("runs.csv")).unwrap_err();
+        assert!(e.to_string().starts_with("runs.csv:3: trial = 'one'"), "{e}");
+
+        let short = format!("{}\n\n{}\n", good.lines().next().unwrap(), "a,b,c");
+        let e = parse_csv(&short, Path::new("runs.csv")).unwrap_err();
+        assert!(e.to_string().starts_with("runs.csv:3: 3 fields, the header has 25"), "{e}");
+
+        let e = parse_csv(&good.replacen("nodes", "knots", 1), Path::new("runs.csv")).unwrap_err();
+        assert!(e.to_string().contains("runs.csv:1: unknown column 'knots'"), "{e}");
+        let e = parse_csv(&good.replacen(",nodes", "", 1), Path::new("runs.csv")).unwrap_err();
+        assert!(e.to_string().contains("missing column 'nodes'"), "{e}");
+        let e = parse_csv("", Path::new("runs.csv")).unwrap_err();
+        assert!(e.to_string().contains("empty file"), "{e}");
+        let e = parse_csv("scene\n\"open", Path::new("runs.csv")).unwrap_err();
+        assert!(e.to_string().contains("runs.csv:2: unterminated"), "{e}");
+    }
+
+    #[test]
+    fn jsonl_round_trip_and_errors() {
+        let records = vec![sample("slalom", "slice-rrt:learned", 0), unsolved("abc", "rrt", 7)];
+        let text = to_jsonl(&records, Path::new("x.jsonl")).unwrap();
+        assert_eq!(text.lines().count(), 2);
+        assert!(text.lines().nth(1).unwrap().contains("\"first_solution_iteration\":null"));
+        assert!(text.contains("\"exit_reason\":\"iterations\""));
+        let with_blank = format!("\n{text}\n");
+        let back: Vec<TrialRecord> = parse_jsonl(&with_blank, Path::new("x.jsonl")).unwrap().into_iter().map(|(_, r)| r).collect();
+        assert_eq!(back, records);
+        let broken = format!("{text}{{\"scene\": 1}}\n");
+        let e = parse_jsonl(&broken, Path::new("x.jsonl")).unwrap_err();
+        assert!(e.to_string().starts_with("x.jsonl:3: "), "{e}");
+        let mut nan = sample("s", "rrt", 0);
+        nan.physics_share = f64::NAN;
+        let e = to_jsonl(&[nan.clone()], Path::new("x.jsonl")).unwrap_err();
+        assert!(matches!(e, RecordIoError::NonFinite { field: "physics_share", .. }), "{e}");
+        let p = tmp("nan.jsonl");
+        assert!(append_jsonl(&p, &nan).is_err());
+        assert!(!p.exists() || std::fs::read_to_string(&p).unwrap().is_empty());
+    }
+
+    #[test]
+    fn files_by_extension_and_append() {
+        let records = vec![sample("slalom", "slice-rrt:learned", 0), unsolved("slalom", "hybrid-rrt:simple", 1)];
+        for name in ["r.csv", "r.jsonl", "R.CSV"] {
+            let p = tmp(name);
+            write_records(&p, &records).unwrap();
+            assert_eq!(read_records(&p).unwrap(), records, "{name}");
+        }
+        let p = tmp("appended.jsonl");
+        for r in &records {
+            append_jsonl(&p, r).unwrap();
+        }
+        assert_eq!(read_records(&p).unwrap(), records);
+        append_jsonl(&p, &records[0]).unwrap();
+        assert_eq!(read_records(&p).unwrap().len(), 3);
+        let e = read_records(Path::new("records.txt")).unwrap_err();
+        assert!(matches!(e, RecordIoError::UnsupportedExtension { .. }), "{e}");
+        let e = read_records(&tmp("missing.csv")).unwrap_err();
+        assert!(matches!(e, RecordIoError::Io { .. }) && e.to_string().contains("missing.csv"), "{e}");
+    }
+
+    #[test]
+    fn merge_dedups_sorts_and_reports_conflicts() {
+        let a = tmp("m1.jsonl");
+        let b = tmp("m2.csv");
+        let r = |s: &str, c: &str, t| sample(s, c, t);
+        write_records(&a, &[r("slalom", "rrt", 1), r("abc", "rrt", 0), r("slalom", "rrt", 0)]).unwrap();
+        write_records(&b, &[r("slalom", "rrt", 0), r("abc", "hybrid-rrt:simple", 0)]).unwrap();
+        let m = merge(&[&a, &b]).unwrap();
+        let keys: Vec<TrialKey> = m.iter().map(key).collect();
+        assert_eq!(
+            keys,
+            [
+                ("abc".into(), "hybrid-rrt:simple".into(), 0),
+                ("abc".into(), "rrt".into(), 0),
+                ("slalom".into(), "rrt".into(), 0),
+                ("slalom".into(), "rrt".into(), 1)
+            ]
+        );
+
+        let mut changed = r("slalom", "rrt", 1);
+        changed.nodes += 1;
+        changed.plan_actions += 1;
+        write_records(&b, &[changed]).unwrap();
+        let e = merge(&[&a, &b]).unwrap_err();
+        let msg = e.to_string();
+        assert!(matches!(e, RecordIoError::Conflict { trial: 1, first_line: 1, second_line: 2, .. }), "{msg}");
+        assert!(msg.contains("scene slalom, configuration rrt, trial 1") && msg.contains("m1.jsonl:1") && msg.contains("m2.csv:2"), "{msg}");
+        assert!(msg.contains("(nodes, plan_actions)"), "{msg}");
+    }
+
+    #[test]
+    fn finished_trials_supersede_interrupted_ones() {
+        let done = sample("s", "rrt", 0);
+        let cut = TrialRecord { exit_reason: ExitReason::Interrupted, solved: false, first_solution_iteration: None, first_solution_time_s: None, iterations: 5, ..done.clone() };
+        assert_eq!(merge_records([cut.clone(), done.clone()]).unwrap(), [done.clone()]);
+        assert_eq!(merge_records([done.clone(), cut.clone()]).unwrap(), [done.clone()]);
+        let cut2 = TrialRecord { iterations: 6, ..cut.clone() };
+        assert!(merge_records([cut, cut2]).is_err());
+    }
+}

@@ -1,0 +1,67 @@
+//! One benchmark trial's record: what `nudge bench` writes per trial (CSV and JSON lines).
+
+use serde::{Deserialize, Serialize};
+
+/// A planner configuration of a benchmark: algorithm and guidance, e.g. `slice-rrt:learned`.
+/// `rrt` has no guidance (its label is just `rrt`).
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct Configuration {
+    pub algorithm: String,
+    pub guidance: String,
+}
+
+impl Configuration {
+    pub fn label(&self) -> String {
+        if self.algorithm == "rrt" {
+            "rrt".into()
+        } else {
+            format!("{}:{}", self.algorithm, self.guidance)
+        }
+    }
+}
+
+/// Why a trial ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ExitReason {
+    Solved,
+    Iterations,
+    TimeLimit,
+    Interrupted,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrialRecord {
+    /// Scene file name without folder and extension, e.g. `slalom`.
+    pub scene: String,
+    /// `Configuration::label()`.
+    pub configuration: String,
+    pub algorithm: String,
+    pub guidance: String,
+    pub trial: u32,
+    /// The seed the trial ran with, derived from (base seed, scene, configuration, trial).
+    pub seed: u64,
+    /// Iteration budget and per-trial time cap (s, 0 = none).
+    pub max_iterations: u64,
+    pub time_cap_s: f64,
+    pub solved: bool,
+    /// Iteration (1-based) at which the first solution was found.
+    pub first_solution_iteration: Option<u64>,
+    /// Wall-clock seconds to the first solution (before shortcutting).
+    pub first_solution_time_s: Option<f64>,
+    pub iterations: u64,
+    pub propagations: u64,
+    pub mj_steps: u64,
+    pub nodes: u64,
+    pub slices: u64,
+    pub plan_actions_before_shortcut: u64,
+    pub plan_actions: u64,
+    pub plan_duration_before_shortcut: f64,
+    pub plan_duration: f64,
+    pub planning_time_s: f64,
+    pub physics_time_s: f64,
+    pub guidance_time_s: f64,
+    /// physics_time_s / search time (without shortcutting).
+    pub physics_share: f64,
+    pub exit_reason: ExitReason,
+}

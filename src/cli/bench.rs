@@ -1,0 +1,195 @@
+use super::Outcome;
+use clap::{Args, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use nudge::bench::record::TrialRecord;
+use nudge::bench::run::{self as bench_run, BenchPlan};
+use nudge::physics::PhysicsOverrides;
+use std::collections::HashSet;
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    #[command(subcommand)]
+    pub command: BenchCommand,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum BenchCommand {
+    /// Run trials: scenes x configurations x trials, in parallel, appending JSON-lines records.
+    Run(RunArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// Scene files.
+    #[arg(long, num_args = 1.., required = true)]
+    pub scenes: Vec<PathBuf>,
+    /// Configurations, e.g. slice-rrt:learned,slice-rrt:simple,hybrid-rrt:learned,hybrid-rrt:simple,rrt
+    #[arg(long, default_value = "slice-rrt:simple,hybrid-rrt:simple,rrt")]
+    pub configs: String,
+    /// Trials per scene and configuration.
+    #[arg(long, default_value_t = 10)]
+    pub trials: u32,
+    /// Iteration budget per trial.
+    #[arg(long, default_value_t = 5000)]
+    pub iterations: u64,
+    /// Per-trial wall-clock cap, seconds (0 = none); reported in the records when it bites.
+    #[arg(long, default_value_t = 300.0)]
+    pub time_cap: f64,
+    /// Base seed; each trial's seed derives from (seed, scene, configuration, trial).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Worker threads (default: all cores). Records do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Run only shard K of N (K in 1..=N) of the trials, to split a study over machines.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// The records file (JSON lines); must not exist unless --resume.
+    #[arg(long)]
+    pub records: PathBuf,
+    /// Add to an existing records file, skipping the trials it already holds.
+    #[arg(long)]
+    pub resume: bool,
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+pub fn run(args: BenchArgs) -> Result<Outcome, nudge::Error> {
+    match args.command {
+        BenchCommand::Run(a) => run_trials(a),
+    }
+}
+
+fn usage(m: impl Into<String>) -> nudge::Error {
+    nudge::Error::Usage(m.into())
+}
+
+fn parse_shard(text: &str) -> Result<(usize, usize), nudge::Error> {
+    let bad = || usage(format!("--shard '{text}': expected K/N with 1 <= K <= N"));
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if k == 0 || n == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k - 1, n))
+}
+
+fn read_done(path: &PathBuf) -> Result<HashSet<(String, String, u32)>, nudge::Error> {
+    let text = std::fs::read_to_string(path).map_err(|e| nudge::Error::Io { path: path.clone(), message: format!("cannot read the records: {e}") })?;
+    let mut done = HashSet::new();
+    for (i, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let r: TrialRecord = serde_json::from_str(line).map_err(|e| nudge::Error::Io { path: path.clone(), message: format!("line {}: not a trial record: {e}", i + 1) })?;
+        done.insert((r.scene, r.configuration, r.trial));
+    }
+    Ok(done)
+}
+
+fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
+    let configurations = bench_run::parse_configurations(&args.configs).map_err(|m| usage(format!("--configs: {m}")))?;
+    if args.trials == 0 {
+        return Err(usage("--trials must be at least 1"));
+    }
+    let params = super::plan::planner_params(None, &[], Some(args.iterations), Some(args.time_cap))?;
+    let shard = args.shard.as_deref().map(parse_shard).transpose()?.unwrap_or((0, 1));
+    let mut scenes = Vec::new();
+    for path in &args.scenes {
+        let loaded = nudge::open_scene(path, &PhysicsOverrides::default())?;
+        if loaded.scene.targets().next().is_none() {
+            return Err(usage(format!("{}: no object has a goal, so there is nothing to plan", path.display())));
+        }
+        let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        if scenes.iter().any(|(n, _)| n == &name) {
+            return Err(usage(format!("{}: two scenes named '{name}'", path.display())));
+        }
+        scenes.push((name, loaded));
+    }
+    let done = if args.records.exists() {
+        if !args.resume {
+            return Err(nudge::Error::Io { path: args.records.clone(), message: "the records file exists; pass --resume to add to it".into() });
+        }
+        read_done(&args.records)?
+    } else {
+        HashSet::new()
+    };
+    // Check learned guidance is loadable before hours of trials.
+    for (name, loaded) in &scenes {
+        for c in &configurations {
+            if c.algorithm != "rrt" {
+                nudge::guidance::build(&c.guidance, &loaded.scene).map_err(|m| usage(format!("{name}: {m}")))?;
+            }
+        }
+    }
+    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+    let factory = |loaded: &nudge::scene::LoadedScene, guidance: &str| nudge::guidance::build(guidance, &loaded.scene);
+    let total_here = {
+        let mut n = 0;
+        let mut index = 0;
+        for (s, _) in &scenes {
+            for c in &configurations {
+                for t in 0..args.trials {
+                    if index % shard.1 == shard.0 && !done.contains(&(s.clone(), c.label(), t)) {
+                        n += 1;
+                    }
+                    index += 1;
+                }
+            }
+        }
+        n
+    };
+    let plan = BenchPlan {
+        scenes,
+        configurations,
+        trials: args.trials,
+        params,
+        settings: Default::default(),
+        base_seed: args.seed,
+        threads,
+        shard,
+        done,
+        guidance: &factory,
+    };
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    if let Some(dir) = args.records.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| nudge::Error::Io { path: dir.to_path_buf(), message: e.to_string() })?;
+    }
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&args.records)
+        .map_err(|e| nudge::Error::Io { path: args.records.clone(), message: format!("cannot open the records: {e}") })?;
+    let file = std::sync::Mutex::new(file);
+    let bar = (!args.quiet).then(|| {
+        let b = ProgressBar::new(total_here as u64);
+        b.set_style(ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} trials  {msg}").expect("valid").progress_chars("=> "));
+        b
+    });
+    let solved = std::sync::atomic::AtomicUsize::new(0);
+    let records = args.records.clone();
+    let ran = bench_run::run(&plan, &stop, &|r: &TrialRecord| {
+        let line = serde_json::to_string(r).expect("serialisable");
+        let mut f = file.lock().expect("lock");
+        writeln!(f, "{line}").and_then(|_| f.flush()).map_err(|e| format!("{}: cannot append: {e}", records.display()))?;
+        if r.solved {
+            solved.fetch_add(1, Ordering::Relaxed);
+        }
+        if let Some(b) = &bar {
+            b.inc(1);
+            b.set_message(format!("last: {} {} trial {} {}", r.scene, r.configuration, r.trial, if r.solved { "solved" } else { "unsolved" }));
+        }
+        Ok(())
+    })
+    .map_err(|m| nudge::Error::Io { path: args.records.clone(), message: m })?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    eprintln!("{} trials run ({} solved), appended to {}", ran, solved.into_inner(), args.records.display());
+    Ok(if stop.load(Ordering::Relaxed) { Outcome::Failure("interrupted; the finished trials are recorded (--resume continues)".into()) } else { Outcome::Success })
+}
