@@ -7,3 +7,4 @@ pub mod record;
 pub mod run;
 pub mod wilson;
 pub mod io;
+pub mod report;

@@ -54,6 +54,9 @@ pub struct RunArgs {
     /// Add to an existing records file, skipping the trials it already holds.
     #[arg(long)]
     pub resume: bool,
+    /// A model folder for learned guidance (default: the one under models/ for each robot).
+    #[arg(long)]
+    pub models: Option<PathBuf>,
     #[arg(long, short)]
     pub quiet: bool,
 }
@@ -115,16 +118,18 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
     } else {
         HashSet::new()
     };
+    let root = nudge::guidance::default_models_root();
     // Check learned guidance is loadable before hours of trials.
     for (name, loaded) in &scenes {
         for c in &configurations {
             if c.algorithm != "rrt" {
-                nudge::guidance::build(&c.guidance, &loaded.scene).map_err(|m| usage(format!("{name}: {m}")))?;
+                nudge::guidance::build(&c.guidance, &loaded.scene, args.models.as_deref(), &root).map_err(|m| usage(format!("{name}: {m}")))?;
             }
         }
     }
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
-    let factory = |loaded: &nudge::scene::LoadedScene, guidance: &str| nudge::guidance::build(guidance, &loaded.scene);
+    let models = args.models.clone();
+    let factory = |loaded: &nudge::scene::LoadedScene, guidance: &str| nudge::guidance::build(guidance, &loaded.scene, models.as_deref(), &root);
     let total_here = {
         let mut n = 0;
         let mut index = 0;

@@ -15,9 +15,13 @@ pub struct PlanArgs {
     /// slice-rrt (the paper's Algorithm 1), hybrid-rrt (King et al.) or rrt (naive).
     #[arg(long, default_value = "slice-rrt")]
     pub algorithm: Algorithm,
-    /// simple (hand-made generator and policy) or learned (ONNX models).
-    #[arg(long, default_value = "simple")]
-    pub guidance: String,
+    /// simple (hand-made generator and policy) or learned (ONNX models); default: learned
+    /// when models/ holds a model trained for the scene's robot, else simple.
+    #[arg(long)]
+    pub guidance: Option<String>,
+    /// A model folder for learned guidance (default: the one under models/ for this robot).
+    #[arg(long)]
+    pub models: Option<PathBuf>,
     /// n_max: iterations of the outer loop (default 10000).
     #[arg(long)]
     pub iterations: Option<u64>,
@@ -106,8 +110,14 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
         return Err(nudge::Error::Usage(format!("{}: invalid start state: {p}", args.scene.display())));
     }
     let sha = plan::sha256_file(&args.scene).map_err(|e| nudge::Error::Io { path: args.scene.clone(), message: e.to_string() })?;
-    let (mut generator, mut policy) = nudge::guidance::build(&args.guidance, &scene).map_err(nudge::Error::Usage)?;
-    let guidance = Guidance { name: args.guidance.clone(), generator: generator.as_mut(), policy: policy.as_mut() };
+    let root = nudge::guidance::default_models_root();
+    let guidance_name = match (&args.guidance, &args.models) {
+        (Some(g), _) => g.clone(),
+        (None, Some(_)) => "learned".to_string(),
+        (None, None) => nudge::guidance::default_name(&scene, &root).to_string(),
+    };
+    let (mut generator, mut policy) = nudge::guidance::build(&guidance_name, &scene, args.models.as_deref(), &root).map_err(nudge::Error::Usage)?;
+    let guidance = Guidance { name: guidance_name.clone(), generator: generator.as_mut(), policy: policy.as_mut() };
 
     let stop = Arc::new(AtomicBool::new(false));
     {
@@ -125,7 +135,6 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     };
     let mut progress = Bar { bar, total: params.iterations };
     let mut sim = MujocoPropagator::new(&loaded, settings);
-    let guidance_name = guidance.name.clone();
     let result = planner::plan(args.algorithm, &mut sim, guidance, &params, args.seed, &stop, &mut progress);
     if let Some(b) = &progress.bar {
         b.finish_and_clear();

@@ -2,6 +2,7 @@
 //! [`Policy`] of robot actions, both conditioned on the object's physical properties.
 //! [`simple`] holds the paper's hand-made pair; learned ones plug into the same traits.
 
+pub mod onnx;
 pub mod simple;
 
 use crate::scene::Scene;
@@ -74,14 +75,40 @@ pub trait Policy {
     fn name(&self) -> &str;
 }
 
-/// Builds the named guidance for a scene's robot: `simple`, or `learned` (not yet available).
+/// Where learned models live by default: `models/` of the nudge checkout (compile time), or
+/// `NUDGE_MODELS`.
+pub fn default_models_root() -> std::path::PathBuf {
+    std::env::var_os("NUDGE_MODELS").map(Into::into).unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models"))
+}
+
+/// Which guidance `nudge plan` uses when none is named: learned when a model folder for the
+/// scene's robot exists under `models_root`, else simple.
+pub fn default_name(scene: &Scene, models_root: &std::path::Path) -> &'static str {
+    if onnx::find_for_robot(models_root, scene).is_some() {
+        "learned"
+    } else {
+        "simple"
+    }
+}
+
+/// Builds the named guidance for a scene's robot: `simple`, or `learned` from `models` (a
+/// model folder) or else the folder under `models_root` trained for this robot.
 ///
 /// # Errors
-/// An unknown name, or learned guidance without models for this robot.
-pub fn build(name: &str, scene: &Scene) -> Result<(Box<dyn Generator + Send>, Box<dyn Policy + Send>), String> {
+/// An unknown name, or learned guidance whose models are missing, broken or for another robot.
+pub fn build(name: &str, scene: &Scene, models: Option<&std::path::Path>, models_root: &std::path::Path) -> Result<(Box<dyn Generator + Send>, Box<dyn Policy + Send>), String> {
     match name {
         "simple" => Ok((Box::new(simple::SimpleGenerator::new(scene.robot.push_face)), Box::new(simple::SimplePolicy))),
-        "learned" => Err("--guidance learned: no trained models are available for this robot yet (models/ holds none); use --guidance simple".into()),
+        "learned" => {
+            let dir = match models {
+                Some(d) => d.to_path_buf(),
+                None => onnx::find_for_robot(models_root, scene).ok_or_else(|| {
+                    format!("--guidance learned: no model under {} was trained for this scene's robot (train one: README, \"Learned guidance\")", models_root.display())
+                })?,
+            };
+            let (g, p) = onnx::load(&dir, scene).map_err(|e| e.to_string())?;
+            Ok((Box::new(g), Box::new(p)))
+        }
         other => Err(format!("--guidance '{other}': expected simple or learned")),
     }
 }

@@ -1,0 +1,537 @@
+//! Statistics of benchmark records: per (scene, configuration), the success rate as a function
+//! of the iteration budget and of time with 95 % Wilson intervals (the paper's Fig. 2b), medians
+//! of time to solution, plan length and physics share, and a Markdown summary.
+//!
+//! Conventions:
+//! * A trial *succeeds within budget k* when its `first_solution_iteration <= k` (within time t:
+//!   `first_solution_time_s <= t`). The rate at k is the fraction of the group's trials, so a
+//!   curve is the empirical probability of solving within k iterations.
+//! * Trials that ended `interrupted` without a solution (Ctrl-C) are left out of every
+//!   statistic — we do not know how they would have ended — and counted separately.
+//! * Trials stopped by the time cap (`time_limit`) count as failures at every budget; the
+//!   summary says how many there were, since they make the iteration curve pessimistic.
+//! * Comparing times to solution across configurations treats unsolved trials as censored
+//!   (solved "later than anything observed"): the censored median is the smallest time by which
+//!   at least half of the trials had solved, and exists only when at least half solved.
+
+use super::io::exit_reason_name;
+use super::record::{ExitReason, TrialRecord};
+use super::wilson::wilson95;
+use std::collections::BTreeMap;
+use std::fmt::{self, Write};
+
+/// A success rate with its 95 % Wilson interval.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rate {
+    pub successes: u64,
+    pub n: u64,
+    /// successes / n (0 when n = 0).
+    pub rate: f64,
+    pub low: f64,
+    pub high: f64,
+}
+
+impl Rate {
+    pub fn new(successes: u64, n: u64) -> Rate {
+        let (low, high) = wilson95(successes, n);
+        let rate = if n == 0 { 0.0 } else { successes as f64 / n as f64 };
+        Rate { successes, n, rate, low, high }
+    }
+}
+
+impl fmt::Display for Rate {
+    /// `0.45 [0.26, 0.66]`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{:.2} [{:.2}, {:.2}]", self.rate, self.low, self.high)
+    }
+}
+
+/// One step of a success curve: from `x` on (until the next point) the rate is `rate`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CurvePoint {
+    pub x: f64,
+    pub rate: Rate,
+}
+
+/// Where known configurations go in tables, plots and legends (others follow, sorted): the
+/// paper's algorithm first, then its baselines.
+pub const CONFIGURATION_ORDER: [&str; 5] = ["slice-rrt:learned", "slice-rrt:simple", "hybrid-rrt:learned", "hybrid-rrt:simple", "rrt"];
+
+/// A sort key putting configuration labels in [`CONFIGURATION_ORDER`], then alphabetically.
+pub fn configuration_rank(label: &str) -> (usize, String) {
+    let i = CONFIGURATION_ORDER.iter().position(|c| *c == label).unwrap_or(CONFIGURATION_ORDER.len());
+    (i, label.to_string())
+}
+
+/// The trials of one configuration on one scene.
+#[derive(Clone, Debug)]
+pub struct Group<'a> {
+    pub scene: String,
+    pub configuration: String,
+    /// The trials the statistics use (all but unsolved interrupted ones), by trial index.
+    pub trials: Vec<&'a TrialRecord>,
+    /// Trials that ended interrupted without a solution (left out).
+    pub interrupted: usize,
+}
+
+fn counted(r: &TrialRecord) -> bool {
+    r.exit_reason != ExitReason::Interrupted || r.first_solution_iteration.is_some()
+}
+
+/// Groups records by (scene, configuration): scenes alphabetically, configurations in
+/// [`CONFIGURATION_ORDER`]. A group whose trials were all interrupted is kept (with no trials).
+pub fn groups(records: &[TrialRecord]) -> Vec<Group<'_>> {
+    let mut map: BTreeMap<(String, (usize, String)), Group> = BTreeMap::new();
+    for r in records {
+        let g = map.entry((r.scene.clone(), configuration_rank(&r.configuration))).or_insert_with(|| Group {
+            scene: r.scene.clone(),
+            configuration: r.configuration.clone(),
+            trials: Vec::new(),
+            interrupted: 0,
+        });
+        if counted(r) {
+            g.trials.push(r);
+        } else {
+            g.interrupted += 1;
+        }
+    }
+    let mut out: Vec<Group> = map.into_values().collect();
+    for g in &mut out {
+        g.trials.sort_by_key(|r| r.trial);
+    }
+    out
+}
+
+/// The groups of one scene.
+pub fn scene_groups<'a>(records: &'a [TrialRecord], scene: &str) -> Vec<Group<'a>> {
+    groups(records).into_iter().filter(|g| g.scene == scene).collect()
+}
+
+/// The scenes of the records, sorted.
+pub fn scenes(records: &[TrialRecord]) -> Vec<String> {
+    let mut s: Vec<String> = records.iter().map(|r| r.scene.clone()).collect();
+    s.sort();
+    s.dedup();
+    s
+}
+
+/// The median of values (mean of the two middle ones for an even count); `None` when empty.
+pub fn median(values: impl IntoIterator<Item = f64>) -> Option<f64> {
+    let mut v: Vec<f64> = values.into_iter().collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let m = v.len() / 2;
+    Some(if v.len() % 2 == 1 { v[m] } else { (v[m - 1] + v[m]) / 2.0 })
+}
+
+/// Step curve through the sorted solve points `xs` (one per solved trial) over `n` trials,
+/// starting at 0 and ending at `end`.
+fn step_curve(mut xs: Vec<f64>, n: u64, end: f64) -> Vec<CurvePoint> {
+    xs.sort_by(f64::total_cmp);
+    let mut out = vec![CurvePoint { x: 0.0, rate: Rate::new(0, n) }];
+    let mut i = 0;
+    while i < xs.len() {
+        let x = xs[i];
+        while i < xs.len() && xs[i] == x {
+            i += 1;
+        }
+        let p = CurvePoint { x, rate: Rate::new(i as u64, n) };
+        if x <= 0.0 {
+            out[0] = p;
+        } else {
+            out.push(p);
+        }
+    }
+    let last = *out.last().expect("at least the start");
+    if end > last.x {
+        out.push(CurvePoint { x: end, rate: last.rate });
+    }
+    out
+}
+
+impl Group<'_> {
+    /// Number of trials counted.
+    pub fn n(&self) -> u64 {
+        self.trials.len() as u64
+    }
+
+    /// Trials with a solution.
+    pub fn solved(&self) -> u64 {
+        self.trials.iter().filter(|r| r.first_solution_iteration.is_some()).count() as u64
+    }
+
+    /// The largest iteration budget of the group's trials (0 when empty).
+    pub fn max_iterations(&self) -> u64 {
+        self.trials.iter().map(|r| r.max_iterations).max().unwrap_or(0)
+    }
+
+    /// The success rate within `k` iterations.
+    pub fn success_at_iterations(&self, k: u64) -> Rate {
+        let s = self.trials.iter().filter(|r| r.first_solution_iteration.is_some_and(|i| i <= k)).count();
+        Rate::new(s as u64, self.n())
+    }
+
+    /// The success rate within `t` seconds.
+    pub fn success_at_time(&self, t: f64) -> Rate {
+        let s = self.trials.iter().filter(|r| r.first_solution_time_s.is_some_and(|x| x <= t)).count();
+        Rate::new(s as u64, self.n())
+    }
+
+    /// The success rate against the iteration budget, as steps: one point at 0, one at every
+    /// iteration where some trial found its first solution, one at [`Group::max_iterations`].
+    pub fn iteration_curve(&self) -> Vec<CurvePoint> {
+        let xs = self.trials.iter().filter_map(|r| r.first_solution_iteration).map(|i| i as f64).collect();
+        step_curve(xs, self.n(), self.max_iterations() as f64)
+    }
+
+    /// The success rate against wall-clock time, as steps up to `end` seconds.
+    pub fn time_curve(&self, end: f64) -> Vec<CurvePoint> {
+        let xs = self.trials.iter().filter_map(|r| r.first_solution_time_s).collect();
+        step_curve(xs, self.n(), end)
+    }
+
+    /// The longest time the group's trials ran for: the time cap when there is one, else the
+    /// longest search (first solution time, or the whole planning time when unsolved).
+    pub fn time_extent(&self) -> f64 {
+        self.trials
+            .iter()
+            .map(|r| if r.time_cap_s > 0.0 { r.time_cap_s } else { r.first_solution_time_s.unwrap_or(r.planning_time_s) })
+            .fold(0.0, f64::max)
+    }
+
+    /// Median seconds to the first solution among solved trials.
+    pub fn median_time_to_solution(&self) -> Option<f64> {
+        median(self.trials.iter().filter_map(|r| r.first_solution_time_s))
+    }
+
+    /// The censored median time to solution over all trials (unsolved ones as never solving):
+    /// the smallest time by which at least half of the trials had solved; `None` when fewer
+    /// than half solved (or there are no trials).
+    pub fn censored_median_time(&self) -> Option<f64> {
+        let mut t: Vec<f64> = self.trials.iter().filter_map(|r| r.first_solution_time_s).collect();
+        t.sort_by(f64::total_cmp);
+        let need = self.trials.len().div_ceil(2);
+        if need == 0 || t.len() < need {
+            return None;
+        }
+        Some(t[need - 1])
+    }
+
+    /// Median number of actions of the shortcut plans among solved trials.
+    pub fn median_plan_actions(&self) -> Option<f64> {
+        median(self.trials.iter().filter(|r| r.solved).map(|r| r.plan_actions as f64))
+    }
+
+    /// Median physics share over all counted trials.
+    pub fn median_physics_share(&self) -> Option<f64> {
+        median(self.trials.iter().map(|r| r.physics_share))
+    }
+
+    /// Trials that the time cap stopped.
+    pub fn time_cap_hits(&self) -> usize {
+        self.trials.iter().filter(|r| r.exit_reason == ExitReason::TimeLimit).count()
+    }
+
+    /// How many trials ended for each reason, e.g. `solved 7, iterations 3`.
+    pub fn exit_reasons(&self) -> String {
+        let mut counts: Vec<(&str, usize)> = Vec::new();
+        for r in &self.trials {
+            let name = exit_reason_name(r.exit_reason);
+            match counts.iter_mut().find(|(n, _)| *n == name) {
+                Some((_, c)) => *c += 1,
+                None => counts.push((name, 1)),
+            }
+        }
+        counts.iter().map(|(n, c)| format!("{n} {c}")).collect::<Vec<_>>().join(", ")
+    }
+}
+
+/// The ratio of the censored median times to solution of two configurations on one scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MedianRatio {
+    pub scene: String,
+    pub a: String,
+    pub b: String,
+    pub a_solved: u64,
+    pub a_n: u64,
+    pub b_solved: u64,
+    pub b_n: u64,
+    /// Censored medians ([`Group::censored_median_time`]).
+    pub a_median_s: Option<f64>,
+    pub b_median_s: Option<f64>,
+    /// a / b, when both medians exist (and b's is positive).
+    pub ratio: Option<f64>,
+}
+
+impl fmt::Display for MedianRatio {
+    /// `slice-rrt:learned / hybrid-rrt:simple: median time to solution 3.2 s / 9.6 s = 0.333`,
+    /// or why the ratio is undefined.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} / {}: ", self.a, self.b)?;
+        match (self.a_median_s, self.b_median_s, self.ratio) {
+            (Some(ta), Some(tb), Some(r)) => write!(f, "median time to solution {} s / {} s = {}", sig(ta, 3), sig(tb, 3), sig(r, 3)),
+            _ => {
+                let mut why = Vec::new();
+                for (name, s, n, m) in [(&self.a, self.a_solved, self.a_n, self.a_median_s), (&self.b, self.b_solved, self.b_n, self.b_median_s)] {
+                    if m.is_none() {
+                        why.push(format!("{name} solved {s} of {n}"));
+                    }
+                }
+                if why.is_empty() {
+                    why.push(format!("{}'s median time is 0", self.b));
+                }
+                write!(f, "ratio of median times undefined ({}; a median needs at least half of the trials solved)", why.join(", "))
+            }
+        }
+    }
+}
+
+/// The ratio of median time to solution of configuration `a` to `b` on `scene`, unsolved trials
+/// censored (see [`Group::censored_median_time`]); `None` when either has no records there.
+pub fn median_time_ratio(records: &[TrialRecord], scene: &str, a: &str, b: &str) -> Option<MedianRatio> {
+    let gs = scene_groups(records, scene);
+    let ga = gs.iter().find(|g| g.configuration == a)?;
+    let gb = gs.iter().find(|g| g.configuration == b)?;
+    let (ma, mb) = (ga.censored_median_time(), gb.censored_median_time());
+    let ratio = match (ma, mb) {
+        (Some(x), Some(y)) if y > 0.0 => Some(x / y),
+        _ => None,
+    };
+    Some(MedianRatio {
+        scene: scene.into(),
+        a: a.into(),
+        b: b.into(),
+        a_solved: ga.solved(),
+        a_n: ga.n(),
+        b_solved: gb.solved(),
+        b_n: gb.n(),
+        a_median_s: ma,
+        b_median_s: mb,
+        ratio,
+    })
+}
+
+/// `v` with `digits` significant digits, without an exponent for everyday magnitudes.
+pub fn sig(v: f64, digits: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let mag = v.abs().log10().floor() as i32;
+    let decimals = (digits as i32 - 1 - mag).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
+/// A median of counts: whole, or with one decimal when it falls between two counts.
+fn count(v: f64) -> String {
+    if v.fract() == 0.0 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.1}")
+    }
+}
+
+/// The budgets of a scene's columns: those of `budgets` within the scene's largest iteration
+/// budget, plus that largest budget when it is not among them.
+fn scene_budgets(budgets: &[u64], max_iterations: u64) -> Vec<u64> {
+    let mut b: Vec<u64> = budgets.iter().copied().filter(|&k| k <= max_iterations).collect();
+    if !b.contains(&max_iterations) && max_iterations > 0 {
+        b.push(max_iterations);
+    }
+    b.sort_unstable();
+    b.dedup();
+    b
+}
+
+/// A Markdown summary: per scene a table with one row per configuration — trials, success
+/// rate within each iteration budget `budgets` (those within the scene's largest budget, plus
+/// that budget) as `rate [low, high]` (95 % Wilson), median time to solution among solved
+/// trials, median plan length after shortcutting, median physics share and time-cap hits —
+/// then the censored median-time ratios of the first configuration (in
+/// [`CONFIGURATION_ORDER`]) to each other one.
+pub fn summary_markdown(records: &[TrialRecord], budgets: &[u64]) -> String {
+    let mut out = String::new();
+    let all = groups(records);
+    if all.is_empty() {
+        return "No benchmark records.\n".into();
+    }
+    for scene in scenes(records) {
+        let gs: Vec<&Group> = all.iter().filter(|g| g.scene == scene).collect();
+        let max_it = gs.iter().map(|g| g.max_iterations()).max().unwrap_or(0);
+        let cols = scene_budgets(budgets, max_it);
+        let total: u64 = gs.iter().map(|g| g.n()).sum();
+        let _ = writeln!(out, "## Scene `{scene}`\n");
+        let _ = writeln!(out, "{} configurations, {} trials, iteration budget {}.\n", gs.len(), total, max_it);
+        let mut header = vec!["configuration".to_string(), "trials".into()];
+        header.extend(cols.iter().map(|k| format!("success ≤ {k} it.")));
+        header.extend(["median time to solution (s)", "median plan length (actions)", "median physics share", "time cap hit"].map(String::from));
+        let _ = writeln!(out, "| {} |", header.join(" | "));
+        let align: Vec<&str> = header.iter().enumerate().map(|(i, _)| if i == 0 { ":--" } else { "--:" }).collect();
+        let _ = writeln!(out, "| {} |", align.join(" | "));
+        for g in &gs {
+            let mut row = vec![format!("`{}`", g.configuration)];
+            row.push(if g.interrupted > 0 { format!("{} (+{} interrupted)", g.n(), g.interrupted) } else { g.n().to_string() });
+            for &k in &cols {
+                row.push(if g.n() == 0 || g.max_iterations() < k { "—".into() } else { g.success_at_iterations(k).to_string() });
+            }
+            row.push(match g.median_time_to_solution() {
+                Some(t) => format!("{} ({}/{} solved)", sig(t, 3), g.solved(), g.n()),
+                None => "—".into(),
+            });
+            row.push(g.median_plan_actions().map(count).unwrap_or_else(|| "—".into()));
+            row.push(g.median_physics_share().map(|v| format!("{v:.2}")).unwrap_or_else(|| "—".into()));
+            row.push(g.time_cap_hits().to_string());
+            let _ = writeln!(out, "| {} |", row.join(" | "));
+        }
+        let _ = writeln!(
+            out,
+            "\nSuccess: fraction of the trials whose first solution came within the budget, with its 95 % Wilson interval; trials stopped by the time cap count as failures, interrupted unsolved trials are left out. Medians of time and plan length are over solved trials.\n"
+        );
+        if gs.len() >= 2 {
+            let _ = writeln!(out, "Censored median time to solution, ratios (unsolved trials count as slower than any solved one):\n");
+            for g in &gs[1..] {
+                if let Some(r) = median_time_ratio(records, &scene, &gs[0].configuration, &g.configuration) {
+                    let _ = writeln!(out, "- {r}");
+                }
+            }
+            out.push('\n');
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::bench::io::tests::sample;
+
+    /// A trial solved at `iteration` (time = iteration / 1000 s), or unsolved when `None`.
+    pub(crate) fn trial(scene: &str, configuration: &str, trial: u32, iteration: Option<u64>) -> TrialRecord {
+        let mut r = sample(scene, configuration, trial);
+        r.max_iterations = 10_000;
+        r.first_solution_iteration = iteration;
+        r.first_solution_time_s = iteration.map(|i| i as f64 / 1000.0);
+        r.solved = iteration.is_some();
+        r.exit_reason = if r.solved { ExitReason::Solved } else { ExitReason::Iterations };
+        r.iterations = iteration.unwrap_or(10_000);
+        r.plan_actions = 5 + trial as u64;
+        r.physics_share = 0.5 + 0.1 * trial as f64;
+        r
+    }
+
+    fn set(scene: &str, configuration: &str, its: &[Option<u64>]) -> Vec<TrialRecord> {
+        its.iter().enumerate().map(|(i, &it)| trial(scene, configuration, i as u32, it)).collect()
+    }
+
+    #[test]
+    fn success_counts_first_solutions_within_the_budget() {
+        let rs = set("s", "rrt", &[Some(100), Some(500), Some(500), None, Some(9000)]);
+        let g = &groups(&rs)[0];
+        assert_eq!(g.n(), 5);
+        assert_eq!(g.success_at_iterations(99).successes, 0);
+        assert_eq!(g.success_at_iterations(100).successes, 1);
+        assert_eq!(g.success_at_iterations(500).successes, 3);
+        assert_eq!(g.success_at_iterations(10_000), Rate::new(4, 5));
+        assert_eq!(g.success_at_time(0.5).successes, 3);
+        assert_eq!(g.success_at_time(0.4999).successes, 1);
+        let r = g.success_at_iterations(500);
+        assert_eq!((r.low, r.high), wilson95(3, 5));
+        assert_eq!(r.to_string(), format!("0.60 [{:.2}, {:.2}]", r.low, r.high));
+    }
+
+    #[test]
+    fn curves_step_at_solutions() {
+        let rs = set("s", "rrt", &[Some(100), Some(500), Some(500), None]);
+        let g = &groups(&rs)[0];
+        let c = g.iteration_curve();
+        let xs: Vec<f64> = c.iter().map(|p| p.x).collect();
+        let ss: Vec<u64> = c.iter().map(|p| p.rate.successes).collect();
+        assert_eq!(xs, [0.0, 100.0, 500.0, 10_000.0]);
+        assert_eq!(ss, [0, 1, 3, 3]);
+        assert!(c.iter().all(|p| p.rate.n == 4));
+        let t = g.time_curve(2.0);
+        assert_eq!(t.iter().map(|p| p.x).collect::<Vec<_>>(), [0.0, 0.1, 0.5, 2.0]);
+        // A curve never falls.
+        assert!(c.windows(2).all(|w| w[1].rate.rate >= w[0].rate.rate));
+    }
+
+    #[test]
+    fn medians_and_interrupted_and_time_caps() {
+        let mut rs = set("s", "slice-rrt:learned", &[Some(1000), Some(3000), None, Some(2000)]);
+        let mut capped = trial("s", "slice-rrt:learned", 4, None);
+        capped.exit_reason = ExitReason::TimeLimit;
+        rs.push(capped);
+        let mut cut = trial("s", "slice-rrt:learned", 5, None);
+        cut.exit_reason = ExitReason::Interrupted;
+        rs.push(cut);
+        let g = &groups(&rs)[0];
+        assert_eq!((g.n(), g.interrupted, g.solved(), g.time_cap_hits()), (5, 1, 3, 1));
+        assert_eq!(g.median_time_to_solution(), Some(2.0));
+        // 3 of 5 solved: the 3rd smallest time.
+        assert_eq!(g.censored_median_time(), Some(3.0));
+        assert_eq!(g.median_plan_actions(), Some(6.0)); // 5, 6, 8
+        assert_eq!(g.median_physics_share(), Some(0.5 + 0.1 * 2.0));
+        assert_eq!(g.exit_reasons(), "solved 3, iterations 1, time_limit 1");
+        assert_eq!(median([4.0, 1.0, 3.0, 2.0]), Some(2.5));
+        assert_eq!(median([]), None);
+    }
+
+    #[test]
+    fn censored_median_needs_half_solved() {
+        let g4 = set("s", "rrt", &[Some(1000), Some(4000), None, None]);
+        assert_eq!(groups(&g4)[0].censored_median_time(), Some(4.0));
+        let g5 = set("s", "rrt", &[Some(1000), Some(4000), None, None, None]);
+        assert_eq!(groups(&g5)[0].censored_median_time(), None);
+    }
+
+    #[test]
+    fn ratio_of_medians() {
+        let mut rs = set("s", "slice-rrt:learned", &[Some(1000), Some(2000), Some(3000)]);
+        rs.extend(set("s", "hybrid-rrt:simple", &[Some(4000), Some(8000), None]));
+        rs.extend(set("s", "rrt", &[Some(4000), None, None]));
+        let r = median_time_ratio(&rs, "s", "slice-rrt:learned", "hybrid-rrt:simple").unwrap();
+        assert_eq!((r.a_median_s, r.b_median_s), (Some(2.0), Some(8.0)));
+        assert_eq!(r.ratio, Some(0.25));
+        assert_eq!(r.to_string(), "slice-rrt:learned / hybrid-rrt:simple: median time to solution 2.00 s / 8.00 s = 0.250");
+        let r = median_time_ratio(&rs, "s", "slice-rrt:learned", "rrt").unwrap();
+        assert_eq!(r.ratio, None);
+        assert!(r.to_string().contains("undefined (rrt solved 1 of 3;"), "{r}");
+        assert!(median_time_ratio(&rs, "s", "slice-rrt:learned", "nope").is_none());
+        assert!(median_time_ratio(&rs, "other", "slice-rrt:learned", "rrt").is_none());
+    }
+
+    #[test]
+    fn markdown_table() {
+        let mut rs = set("slalom", "rrt", &[Some(6000), None]);
+        rs.extend(set("slalom", "slice-rrt:learned", &[Some(800), Some(4000)]));
+        rs.extend(set("abc", "rrt", &[None, None]));
+        for r in rs.iter_mut().filter(|r| r.scene == "abc") {
+            r.max_iterations = 2000;
+        }
+        let md = summary_markdown(&rs, &[1000, 5000, 10_000, 20_000]);
+        // Scenes alphabetically; abc gets only the 1000 column plus its own budget 2000.
+        let abc = md.find("## Scene `abc`").unwrap();
+        let slalom = md.find("## Scene `slalom`").unwrap();
+        assert!(abc < slalom);
+        assert!(md[abc..slalom].contains("| configuration | trials | success ≤ 1000 it. | success ≤ 2000 it. | median time"), "{md}");
+        assert!(md[abc..slalom].contains("| `rrt` | 2 | 0.00 [0.00, 0.66] | 0.00 [0.00, 0.66] | — | — | 0.55 | 0 |"), "{md}");
+        let s = &md[slalom..];
+        assert!(s.contains("success ≤ 1000 it. | success ≤ 5000 it. | success ≤ 10000 it. | median"), "{md}");
+        assert!(!s.contains("20000"));
+        // slice-rrt:learned is listed first.
+        let learned = s.find("| `slice-rrt:learned` | 2 | 0.50 [0.09, 0.91] | 1.00 [0.34, 1.00] | 1.00 [0.34, 1.00] | 2.40 (2/2 solved) | 5.5 | 0.55 | 0 |");
+        let rrt = s.find("| `rrt` | 2 | 0.00 [0.00, 0.66] | 0.00 [0.00, 0.66] | 0.50 [0.09, 0.91] | 6.00 (1/2 solved) | 5 | 0.55 | 0 |");
+        assert!(learned.is_some() && rrt.is_some() && learned < rrt, "{md}");
+        assert!(s.contains("- slice-rrt:learned / rrt: median time to solution 0.800 s / 6.00 s = 0.133"), "{md}");
+        assert_eq!(summary_markdown(&[], &[1000]), "No benchmark records.\n");
+    }
+
+    #[test]
+    fn significant_digits() {
+        assert_eq!(sig(0.012345, 3), "0.0123");
+        assert_eq!(sig(12.345, 3), "12.3");
+        assert_eq!(sig(12345.0, 3), "12345");
+        assert_eq!(sig(1.0, 3), "1.00");
+    }
+}

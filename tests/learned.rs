@@ -1,0 +1,113 @@
+//! Learned guidance through ONNX Runtime, with the tiny model in tests/fixtures/model_tiny
+//! (trained by `train/train.py --quick` on `nudge datagen` data for the gripper).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_nudge")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("nudge-learned-test-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn copy_model(to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for f in ["model.json", "generator.onnx", "policy.onnx"] {
+        std::fs::copy(Path::new("tests/fixtures/model_tiny").join(f), to.join(f)).unwrap();
+    }
+}
+
+fn plan_with(models: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    Command::new(bin())
+        .args(["plan", "scenes/push_one.xml", "--quiet", "--iterations", "1500", "--time-limit", "0", "--models"])
+        .arg(models)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn learned_guidance_solves_push_one_and_replays() {
+    let dir = temp_dir("solve");
+    for seed in ["1", "2"] {
+        let out = dir.join(format!("p{seed}.json"));
+        let o = plan_with(Path::new("tests/fixtures/model_tiny"), &out, &["--seed", seed]);
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        let p: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        assert_eq!(p["guidance"], "learned");
+        assert!(p["stats"]["guidance_time_s"].as_f64().unwrap() > 0.0);
+        let r = Command::new(bin()).arg("replay").arg(&out).output().unwrap();
+        assert_eq!(r.status.code(), Some(0));
+    }
+}
+
+#[test]
+fn learned_plans_are_deterministic() {
+    let dir = temp_dir("det");
+    let (a, b) = (dir.join("a.json"), dir.join("b.json"));
+    assert_eq!(plan_with(Path::new("tests/fixtures/model_tiny"), &a, &["--seed", "4"]).status.code(), Some(0));
+    assert_eq!(plan_with(Path::new("tests/fixtures/model_tiny"), &b, &["--seed", "4"]).status.code(), Some(0));
+    let read = |p: &Path| -> serde_json::Value { serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap() };
+    assert_eq!(read(&a)["actions"], read(&b)["actions"]);
+}
+
+fn assert_refused(models: &Path, needle: &str) {
+    let out = models.join("plan.json");
+    let o = plan_with(models, &out, &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(needle), "expected '{needle}' in: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
+
+#[test]
+fn a_missing_model_folder_is_bad_input() {
+    assert_refused(&temp_dir("missing").join("nothing-here"), "no trained model here");
+}
+
+#[test]
+fn a_model_for_another_robot_is_refused() {
+    let d = temp_dir("robot");
+    copy_model(&d);
+    let path = d.join("model.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    json["data"]["meta"]["robot_signature"] = "0".repeat(64).into();
+    json["robot"]["name"] = "disk".into();
+    std::fs::write(&path, serde_json::to_string(&json).unwrap()).unwrap();
+    assert_refused(&d, "trained for another robot ('disk'");
+}
+
+#[test]
+fn wrong_tensor_shapes_are_refused() {
+    let d = temp_dir("shape");
+    copy_model(&d);
+    let path = d.join("model.json");
+    let mut json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    json["files"]["policy"]["inputs"][0]["shape"][1] = 12.into();
+    std::fs::write(&path, serde_json::to_string(&json).unwrap()).unwrap();
+    assert_refused(&d, "policy: expected inputs");
+}
+
+#[test]
+fn an_unreadable_network_file_is_refused() {
+    let d = temp_dir("corrupt");
+    copy_model(&d);
+    std::fs::write(d.join("policy.onnx"), b"not an onnx graph").unwrap();
+    assert_refused(&d, "policy.onnx");
+}
+
+#[test]
+fn a_broken_model_json_is_refused() {
+    let d = temp_dir("json");
+    copy_model(&d);
+    std::fs::write(d.join("model.json"), b"{ not json").unwrap();
+    assert_refused(&d, "model.json: not JSON");
+}
