@@ -8,3 +8,5 @@ pub mod run;
 pub mod wilson;
 pub mod io;
 pub mod report;
+pub mod ompl_log;
+pub mod plot;

@@ -3,6 +3,7 @@
 mod bench;
 mod bench_physics;
 mod datagen;
+mod eval_guidance;
 mod inspect;
 mod physics_args;
 mod plan;
@@ -39,6 +40,8 @@ pub enum Command {
     Datagen(datagen::DatagenArgs),
     /// Benchmark planners: trials, records, reports.
     Bench(bench::BenchArgs),
+    /// Compare learned and simple guidance in the obstacle-free world (and draw Fig. 2a).
+    EvalGuidance(eval_guidance::EvalArgs),
     /// Measure the MuJoCo bridge: bare mj_step rate against propagate, side by side.
     BenchPhysics(bench_physics::BenchPhysicsArgs),
     /// Draw a scene or a plan top-down (.svg, .png, or an animated .gif of a plan).
@@ -56,6 +59,7 @@ pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
         Command::BenchPhysics(a) => bench_physics::run(a),
         Command::Datagen(a) => datagen::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::EvalGuidance(a) => eval_guidance::run(a),
         Command::Render(a) => render::run(a),
     }
 }

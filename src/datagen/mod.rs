@@ -91,6 +91,52 @@ fn log_uniform(rng: &mut ChaCha8Rng, r: [f64; 2]) -> f64 {
     (rng.gen_range(r[0].ln()..=r[1].ln())).exp()
 }
 
+/// The shared parts an obstacle-free world is made of: `table.xml`, the robot include and the
+/// actuators include (absolute paths).
+#[derive(Clone, Debug)]
+pub struct WorldParts {
+    pub table: PathBuf,
+    pub robot: PathBuf,
+    pub actuators: PathBuf,
+}
+
+impl WorldParts {
+    /// Finds the parts for a robot include: `table.xml` and (unless given) `robot_actuators.xml`
+    /// in the folder above the robot's (as in `mjcf/robots/`).
+    ///
+    /// # Errors
+    /// A robot or actuators file that cannot be read, or missing shared parts.
+    pub fn for_robot(robot: &Path, actuators: Option<&Path>) -> Result<WorldParts, DatagenError> {
+        let abs = robot.canonicalize().map_err(|e| DatagenError::Robot { path: robot.to_path_buf(), message: format!("cannot read the robot: {e}") })?;
+        let folder = abs.parent().and_then(Path::parent).map(Path::to_path_buf).unwrap_or_default();
+        let table = folder.join("table.xml");
+        let actuators = match actuators {
+            Some(a) => a.canonicalize().map_err(|e| DatagenError::Robot { path: a.to_path_buf(), message: format!("cannot read the actuators: {e}") })?,
+            None => folder.join("robot_actuators.xml"),
+        };
+        for f in [&table, &actuators] {
+            if !f.exists() {
+                return Err(DatagenError::Robot { path: robot.to_path_buf(), message: format!("expected the shared part {} beside the robots folder", f.display()) });
+            }
+        }
+        Ok(WorldParts { table, robot: abs, actuators })
+    }
+
+    /// Compiles the robot with one object (`object_geom`, an MJCF `<geom>` of class "object")
+    /// at the origin, on an open floor; `tag` keeps temporary file names apart.
+    ///
+    /// # Errors
+    /// The temporary file cannot be written, or the world does not compile.
+    pub fn build(&self, object_geom: &str, tag: &str) -> Result<crate::scene::LoadedScene, DatagenError> {
+        let xml = world_xml(&self.table, &self.robot, &self.actuators, object_geom);
+        let file = std::env::temp_dir().join(format!("nudge-world-{}-{tag}.xml", std::process::id()));
+        std::fs::write(&file, xml).map_err(|source| DatagenError::Write { path: file.clone(), source })?;
+        let loaded = crate::scene::load(&file);
+        let _ = std::fs::remove_file(&file);
+        Ok(loaded?)
+    }
+}
+
 fn world_xml(table: &Path, robot: &Path, actuators: &Path, object_geom: &str) -> String {
     format!(
         r#"<mujoco model="datagen">
@@ -114,7 +160,7 @@ fn world_xml(table: &Path, robot: &Path, actuators: &Path, object_geom: &str) ->
 }
 
 /// One task's rows and the signature of the robot as compiled.
-fn run_task(settings: &DatagenSettings, paths: &(PathBuf, PathBuf, PathBuf), task: usize, count: usize) -> Result<(Rows, String), DatagenError> {
+fn run_task(settings: &DatagenSettings, parts: &WorldParts, task: usize, count: usize) -> Result<(Rows, String), DatagenError> {
     let r = &settings.ranges;
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     rng.set_stream(task as u64);
@@ -127,12 +173,7 @@ fn run_task(settings: &DatagenSettings, paths: &(PathBuf, PathBuf, PathBuf), tas
         let rad = rng.gen_range(r.cylinder_radius[0]..=r.cylinder_radius[1]);
         format!(r#"<geom class="object" type="cylinder" size="{rad} {}" mass="{mass}" friction="{friction} 0.005 0.0001"/>"#, r.half_height)
     };
-    let xml = world_xml(&paths.0, &paths.1, &paths.2, &geom);
-    let file = std::env::temp_dir().join(format!("nudge-datagen-{}-{task}.xml", std::process::id()));
-    std::fs::write(&file, xml).map_err(|source| DatagenError::Write { path: file.clone(), source })?;
-    let loaded = crate::scene::load(&file);
-    let _ = std::fs::remove_file(&file);
-    let loaded = loaded?;
+    let loaded = parts.build(&geom, &format!("datagen-{task}"))?;
     let scene = loaded.scene.clone();
     let props = scene.objects[0].properties;
     let mut sim = MujocoPropagator::new(&loaded, PropagationSettings::default());
@@ -202,19 +243,8 @@ pub struct DatagenReport {
 /// # Errors
 /// A robot file that is missing or breaks the conventions, or an unwritable output.
 pub fn generate(settings: &DatagenSettings, out: &Path, stop: &AtomicBool, on_progress: &(dyn Fn(usize) + Sync)) -> Result<DatagenReport, DatagenError> {
-    let robot = settings.robot.canonicalize().map_err(|e| DatagenError::Robot { path: settings.robot.clone(), message: format!("cannot read the robot: {e}") })?;
-    let folder = robot.parent().and_then(Path::parent).map(Path::to_path_buf).unwrap_or_default();
-    let table = folder.join("table.xml");
-    let actuators = match &settings.actuators {
-        Some(a) => a.canonicalize().map_err(|e| DatagenError::Robot { path: a.clone(), message: format!("cannot read the actuators: {e}") })?,
-        None => folder.join("robot_actuators.xml"),
-    };
-    for f in [&table, &actuators] {
-        if !f.exists() {
-            return Err(DatagenError::Robot { path: settings.robot.clone(), message: format!("expected the shared part {} beside the robots folder", f.display()) });
-        }
-    }
-    let paths = (table, robot.clone(), actuators);
+    let parts = WorldParts::for_robot(&settings.robot, settings.actuators.as_deref())?;
+    let robot = parts.robot.clone();
     let chunk = settings.chunk.max(1);
     let tasks = settings.samples.div_ceil(chunk);
     let next = AtomicUsize::new(0);
@@ -233,7 +263,7 @@ pub fn generate(settings: &DatagenSettings, out: &Path, stop: &AtomicBool, on_pr
                     break;
                 }
                 let count = chunk.min(settings.samples - k * chunk);
-                match run_task(settings, &paths, k, count) {
+                match run_task(settings, &parts, k, count) {
                     Ok((rows, sig)) => {
                         results.lock().expect("lock")[k] = Some(rows);
                         *signature.lock().expect("lock") = sig;

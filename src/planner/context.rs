@@ -198,22 +198,7 @@ impl<'a> Search<'a> {
     /// STEER: straight-line transit commands from robot pose `a` to `b` (yaw the short way),
     /// at most `max_steer_actions` of them; empty when `a` is already at `b`.
     pub fn steer(&self, a: &Pose2, b: &Pose2) -> Vec<Command> {
-        let delta = [b.x - a.x, b.y - a.y, wrap_angle(b.yaw - a.yaw)];
-        let v = self.limits.velocity;
-        let mut needed: f64 = 0.0;
-        for k in 0..3 {
-            let lim = if delta[k] >= 0.0 { v[k][1] } else { -v[k][0] };
-            needed = needed.max(delta[k].abs() / lim);
-        }
-        if needed < 1e-6 {
-            return Vec::new();
-        }
-        let (dmin, dmax) = (self.limits.duration[0], self.limits.duration[1]);
-        let n = ((needed / dmax).ceil() as u32).max(1);
-        let per = (needed / n as f64).max(dmin);
-        let total = needed.max(dmin);
-        let ctrl = [delta[0] / total, delta[1] / total, delta[2] / total];
-        (0..n.min(self.params.max_steer_actions)).map(|_| Command { ctrl, duration: per }).collect()
+        steer(a, b, &self.limits, self.params.max_steer_actions)
     }
 
     /// A robot pose drawn uniformly over the workspace and yaw.
@@ -286,5 +271,61 @@ impl<'a> Search<'a> {
         let c = self.guidance.policy.action(robot, &query, &self.limits);
         self.stats.guidance_time_s += t.elapsed().as_secs_f64();
         Command { ctrl: self.limits.clamp_velocity(c.ctrl), duration: self.limits.clamp_duration(c.duration) }
+    }
+}
+
+/// STEER: straight-line transit commands from robot pose `a` to `b` (yaw the short way), each
+/// within the velocity limits and the duration range, at most `max_actions` of them; empty
+/// when `a` is already at `b`.
+pub fn steer(a: &Pose2, b: &Pose2, limits: &ActionLimits, max_actions: u32) -> Vec<Command> {
+    let delta = [b.x - a.x, b.y - a.y, wrap_angle(b.yaw - a.yaw)];
+    let v = limits.velocity;
+    let mut needed: f64 = 0.0;
+    for k in 0..3 {
+        let lim = if delta[k] >= 0.0 { v[k][1] } else { -v[k][0] };
+        needed = needed.max(delta[k].abs() / lim);
+    }
+    if needed < 1e-6 {
+        return Vec::new();
+    }
+    let (dmin, dmax) = (limits.duration[0], limits.duration[1]);
+    let n = ((needed / dmax).ceil() as u32).max(1);
+    let per = (needed / n as f64).max(dmin);
+    let total = needed.max(dmin);
+    let ctrl = [delta[0] / total, delta[1] / total, delta[2] / total];
+    (0..n.min(max_actions)).map(|_| Command { ctrl, duration: per }).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const LIMITS: ActionLimits = ActionLimits { velocity: [[-0.6, 0.6], [-0.6, 0.6], [-1.4, 1.4]], duration: [0.05, 0.6] };
+
+    #[test]
+    fn steer_reaches_the_target_within_limits() {
+        let (a, b) = (Pose2::new(0.0, 0.0, 0.0), Pose2::new(0.9, -0.3, 3.0));
+        let cmds = steer(&a, &b, &LIMITS, 10);
+        let mut moved = [0.0; 3];
+        for c in &cmds {
+            assert!(c.ctrl[0].abs() <= 0.6 + 1e-12 && c.ctrl[1].abs() <= 0.6 + 1e-12 && c.ctrl[2].abs() <= 1.4 + 1e-12);
+            assert!((0.05..=0.6 + 1e-12).contains(&c.duration));
+            for k in 0..3 {
+                moved[k] += c.ctrl[k] * c.duration;
+            }
+        }
+        assert!((moved[0] - 0.9).abs() < 1e-9 && (moved[1] + 0.3).abs() < 1e-9 && (moved[2] - 3.0).abs() < 1e-9, "{moved:?}");
+    }
+
+    #[test]
+    fn steer_turns_the_short_way_and_is_capped() {
+        let cmds = steer(&Pose2::new(0.0, 0.0, 3.0), &Pose2::new(0.0, 0.0, -3.0), &LIMITS, 10);
+        assert!(cmds.iter().all(|c| c.ctrl[2] > 0.0));
+        assert_eq!(steer(&Pose2::default(), &Pose2::new(5.0, 0.0, 0.0), &LIMITS, 3).len(), 3);
+        assert!(steer(&Pose2::default(), &Pose2::default(), &LIMITS, 3).is_empty());
+        // A tiny move still lasts the shortest duration.
+        let c = steer(&Pose2::default(), &Pose2::new(0.001, 0.0, 0.0), &LIMITS, 3);
+        assert_eq!(c.len(), 1);
+        assert!((c[0].duration - 0.05).abs() < 1e-12);
     }
 }

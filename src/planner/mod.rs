@@ -9,7 +9,7 @@ pub mod shortcut;
 mod slice_rrt;
 pub mod tree;
 
-pub use context::{Guidance, Progress, Search, Silent, StopReason};
+pub use context::{steer, Guidance, Progress, Search, Silent, StopReason};
 pub use params::{Algorithm, PlannerParams};
 
 use crate::physics::MujocoPropagator;
