@@ -1,0 +1,24 @@
+<!-- Friction calibration for the object "movable_wall": an exact copy of the one in
+     movable_wall (movable_wall), alone on the table. The robot starts with its
+     finger tips 5 mm behind it. Push it straight ahead, then compare where it comes to rest with
+     where the robot stopped (scenes/README.md, "Friction calibration"):
+       nudge simulate scenes/calibration/push_movable_wall.xml --action 0.5,0,0,0.6 --out /tmp/p.json
+     Not a planning problem (no goal) and not one of the scenarios.
+     nudge scene v1 (README "Scene conventions"). -->
+<mujoco model="push_movable_wall">
+  <include file="../../mjcf/table.xml"/>
+  <worldbody>
+    <light pos="0.5 0 3" dir="0 0 -1" directional="true"/>
+    <geom name="floor" type="plane" size="3 3 0.1" material="grid" contype="1" conaffinity="1"/>
+    <site name="workspace" type="box" pos="0.5 0 0.001" size="1.0 0.6 0.001" rgba="0 0 1 0.05"/>
+    <include file="../../mjcf/robots/gripper.xml"/>
+    <body name="movable_wall" pos="0.15 0 0.03">
+      <freejoint name="movable_wall_free"/>
+      <geom name="movable_wall_geom" class="object" type="box" size="0.025 0.23 0.03" mass="0.15" friction="0.5 0.005 0.0001" rgba="0.95 0.6 0.2 1"/>
+    </body>
+  </worldbody>
+  <include file="../../mjcf/robot_actuators.xml"/>
+  <keyframe>
+    <key name="start" qpos="0 0 0  0.15 0 0.03 1 0 0 0"/>
+  </keyframe>
+</mujoco>
