@@ -33,20 +33,25 @@ pub enum RecordIoError {
     Parse { path: PathBuf, line: usize, message: String },
     #[error("{path}: record (scene {scene}, configuration {configuration}, trial {trial}): {field} is {value}, which JSON cannot hold")]
     NonFinite { path: PathBuf, scene: String, configuration: String, trial: u32, field: &'static str, value: f64 },
-    #[error(
-        "conflicting records for (scene {scene}, configuration {configuration}, trial {trial}): {first_path}:{first_line} and {second_path}:{second_line} differ ({fields})"
-    )]
-    Conflict {
-        scene: String,
-        configuration: String,
-        trial: u32,
-        first_path: PathBuf,
-        first_line: usize,
-        second_path: PathBuf,
-        second_line: usize,
-        /// The fields that differ, comma-separated.
-        fields: String,
-    },
+    #[error("{0}")]
+    Conflict(Box<RecordConflict>),
+}
+
+/// Two different records of one (scene, configuration, trial), and where each was read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "conflicting records for (scene {scene}, configuration {configuration}, trial {trial}): {first_path}:{first_line} and {second_path}:{second_line} differ ({fields})"
+)]
+pub struct RecordConflict {
+    pub scene: String,
+    pub configuration: String,
+    pub trial: u32,
+    pub first_path: PathBuf,
+    pub first_line: usize,
+    pub second_path: PathBuf,
+    pub second_line: usize,
+    /// The fields that differ, comma-separated.
+    pub fields: String,
 }
 
 /// The record file formats.
@@ -187,7 +192,10 @@ pub fn to_csv(records: &[TrialRecord]) -> String {
 }
 
 /// Splits CSV text into rows of fields, each with the (1-based) line its row starts on.
-fn csv_rows(text: &str) -> Result<Vec<(usize, Vec<String>)>, (usize, String)> {
+/// A CSV row's fields with the line it starts on.
+type Row = (usize, Vec<String>);
+
+fn csv_rows(text: &str) -> Result<Vec<Row>, (usize, String)> {
     let mut rows = Vec::new();
     let mut chars = text.chars().peekable();
     let mut line = 1;
@@ -489,7 +497,7 @@ pub fn merge_located(sources: Vec<(PathBuf, Located)>) -> Result<Vec<TrialRecord
                         }
                         (false, true) => {}
                         _ => {
-                            return Err(RecordIoError::Conflict {
+                            return Err(RecordIoError::Conflict(Box::new(RecordConflict {
                                 fields: differing_fields(r0, &r).join(", "),
                                 scene: k.0,
                                 configuration: k.1,
@@ -498,7 +506,7 @@ pub fn merge_located(sources: Vec<(PathBuf, Located)>) -> Result<Vec<TrialRecord
                                 first_line: *l0,
                                 second_path: path.clone(),
                                 second_line: line,
-                            })
+                            })))
                         }
                     }
                 }
@@ -723,7 +731,7 @@ pub(crate) mod tests {
         write_records(&b, &[changed]).unwrap();
         let e = merge(&[&a, &b]).unwrap_err();
         let msg = e.to_string();
-        assert!(matches!(e, RecordIoError::Conflict { trial: 1, first_line: 1, second_line: 2, .. }), "{msg}");
+        assert!(matches!(&e, RecordIoError::Conflict(c) if c.trial == 1 && c.first_line == 1 && c.second_line == 2), "{msg}");
         assert!(msg.contains("scene slalom, configuration rrt, trial 1") && msg.contains("m1.jsonl:1") && msg.contains("m2.csv:2"), "{msg}");
         assert!(msg.contains("(nodes, plan_actions)"), "{msg}");
     }
@@ -732,8 +740,8 @@ pub(crate) mod tests {
     fn finished_trials_supersede_interrupted_ones() {
         let done = sample("s", "rrt", 0);
         let cut = TrialRecord { exit_reason: ExitReason::Interrupted, solved: false, first_solution_iteration: None, first_solution_time_s: None, iterations: 5, ..done.clone() };
-        assert_eq!(merge_records([cut.clone(), done.clone()]).unwrap(), [done.clone()]);
-        assert_eq!(merge_records([done.clone(), cut.clone()]).unwrap(), [done.clone()]);
+        assert_eq!(merge_records([cut.clone(), done.clone()]).unwrap(), std::slice::from_ref(&done));
+        assert_eq!(merge_records([done.clone(), cut.clone()]).unwrap(), std::slice::from_ref(&done));
         let cut2 = TrialRecord { iterations: 6, ..cut.clone() };
         assert!(merge_records([cut, cut2]).is_err());
     }

@@ -92,7 +92,7 @@ fn series_stroke(slot: usize, width: f64) -> Stroke {
 /// About `target` round tick values covering [0, max]: steps of 1, 2, 2.5 or 5 times a power
 /// of ten.
 pub fn nice_ticks(max: f64, target: usize) -> Vec<f64> {
-    if !(max > 0.0) || !max.is_finite() {
+    if max.is_nan() || max <= 0.0 || max.is_infinite() {
         return vec![0.0];
     }
     let raw = max / target.max(1) as f64;
@@ -376,6 +376,13 @@ mod tests {
         let few: Vec<TrialRecord> = (0..5).map(|t| trial("abc", "slice-rrt:simple", t, [Some(40), None, Some(2500), Some(900), None][t as usize])).chain((0..5).map(|t| trial("abc", "rrt", t, None))).collect();
         success_plot_with(&few, "abc", Axis::Iterations, &dir.join("abc-small.png"), &PlotOptions { width_px: 640, height_px: 400 }).unwrap();
         success_plot(&few, "abc", Axis::Seconds, &dir.join("abc-seconds.png")).unwrap();
+        // The other outputs of the same records.
+        let mut all = rs.clone();
+        all.extend(few);
+        std::fs::write(dir.join("summary.md"), crate::bench::report::summary_markdown(&all, &[1000, 5000, 10_000])).unwrap();
+        crate::bench::io::write_records(&dir.join("records.csv"), &all).unwrap();
+        crate::bench::io::write_records(&dir.join("records.jsonl"), &all).unwrap();
+        crate::bench::ompl_log::write_ompl_logs(&all, &dir.join("ompl"), &Default::default()).unwrap();
     }
 
     fn tmp(name: &str) -> PathBuf {

@@ -266,12 +266,12 @@ pub struct MedianRatio {
 }
 
 impl fmt::Display for MedianRatio {
-    /// `slice-rrt:learned / hybrid-rrt:simple: median time to solution 3.2 s / 9.6 s = 0.333`,
+    /// `slice-rrt:learned / hybrid-rrt:simple: censored median time to solution 3.20 s / 9.60 s = 0.333`,
     /// or why the ratio is undefined.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{} / {}: ", self.a, self.b)?;
         match (self.a_median_s, self.b_median_s, self.ratio) {
-            (Some(ta), Some(tb), Some(r)) => write!(f, "median time to solution {} s / {} s = {}", sig(ta, 3), sig(tb, 3), sig(r, 3)),
+            (Some(ta), Some(tb), Some(r)) => write!(f, "censored median time to solution {} s / {} s = {}", sig(ta, 3), sig(tb, 3), sig(r, 3)),
             _ => {
                 let mut why = Vec::new();
                 for (name, s, n, m) in [(&self.a, self.a_solved, self.a_n, self.a_median_s), (&self.b, self.b_solved, self.b_n, self.b_median_s)] {
@@ -389,7 +389,7 @@ pub fn summary_markdown(records: &[TrialRecord], budgets: &[u64]) -> String {
             "\nSuccess: fraction of the trials whose first solution came within the budget, with its 95 % Wilson interval; trials stopped by the time cap count as failures, interrupted unsolved trials are left out. Medians of time and plan length are over solved trials.\n"
         );
         if gs.len() >= 2 {
-            let _ = writeln!(out, "Censored median time to solution, ratios (unsolved trials count as slower than any solved one):\n");
+            let _ = writeln!(out, "Ratios of censored median times to solution (unsolved trials count as slower than any solved one; the median is the time by which half of the trials had solved):\n");
             for g in &gs[1..] {
                 if let Some(r) = median_time_ratio(records, &scene, &gs[0].configuration, &g.configuration) {
                     let _ = writeln!(out, "- {r}");
@@ -416,7 +416,7 @@ pub(crate) mod tests {
         r.exit_reason = if r.solved { ExitReason::Solved } else { ExitReason::Iterations };
         r.iterations = iteration.unwrap_or(10_000);
         r.plan_actions = 5 + trial as u64;
-        r.physics_share = 0.5 + 0.1 * trial as f64;
+        r.physics_share = 0.5 + 0.1 * (trial % 5) as f64;
         r
     }
 
@@ -493,7 +493,7 @@ pub(crate) mod tests {
         let r = median_time_ratio(&rs, "s", "slice-rrt:learned", "hybrid-rrt:simple").unwrap();
         assert_eq!((r.a_median_s, r.b_median_s), (Some(2.0), Some(8.0)));
         assert_eq!(r.ratio, Some(0.25));
-        assert_eq!(r.to_string(), "slice-rrt:learned / hybrid-rrt:simple: median time to solution 2.00 s / 8.00 s = 0.250");
+        assert_eq!(r.to_string(), "slice-rrt:learned / hybrid-rrt:simple: censored median time to solution 2.00 s / 8.00 s = 0.250");
         let r = median_time_ratio(&rs, "s", "slice-rrt:learned", "rrt").unwrap();
         assert_eq!(r.ratio, None);
         assert!(r.to_string().contains("undefined (rrt solved 1 of 3;"), "{r}");
@@ -523,7 +523,7 @@ pub(crate) mod tests {
         let learned = s.find("| `slice-rrt:learned` | 2 | 0.50 [0.09, 0.91] | 1.00 [0.34, 1.00] | 1.00 [0.34, 1.00] | 2.40 (2/2 solved) | 5.5 | 0.55 | 0 |");
         let rrt = s.find("| `rrt` | 2 | 0.00 [0.00, 0.66] | 0.00 [0.00, 0.66] | 0.50 [0.09, 0.91] | 6.00 (1/2 solved) | 5 | 0.55 | 0 |");
         assert!(learned.is_some() && rrt.is_some() && learned < rrt, "{md}");
-        assert!(s.contains("- slice-rrt:learned / rrt: median time to solution 0.800 s / 6.00 s = 0.133"), "{md}");
+        assert!(s.contains("- slice-rrt:learned / rrt: censored median time to solution 0.800 s / 6.00 s = 0.133"), "{md}");
         assert_eq!(summary_markdown(&[], &[1000]), "No benchmark records.\n");
     }
 
