@@ -20,6 +20,33 @@ pub struct BenchArgs {
 pub enum BenchCommand {
     /// Run trials: scenes x configurations x trials, in parallel, appending JSON-lines records.
     Run(RunArgs),
+    /// Join record files (JSON lines or CSV; shards, resumed runs) into one, de-duplicated.
+    Merge(MergeArgs),
+    /// Success curves (PNG and SVG), a Markdown summary and OMPL logs from records.
+    Report(ReportArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// Record files (.jsonl or .csv).
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// The merged file (.jsonl or .csv).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+#[derive(Args, Debug)]
+pub struct ReportArgs {
+    /// Record files (.jsonl or .csv), merged first.
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// Folder for summary.md, <scene>-iterations.{png,svg}, <scene>-seconds.{png,svg}, ompl/<scene>.log, records.csv.
+    #[arg(long)]
+    pub out_dir: PathBuf,
+    /// Iteration budgets of the summary's success columns.
+    #[arg(long, value_delimiter = ',', default_value = "1000,5000,10000")]
+    pub budgets: Vec<u64>,
 }
 
 #[derive(Args, Debug)]
@@ -64,6 +91,8 @@ pub struct RunArgs {
 pub fn run(args: BenchArgs) -> Result<Outcome, nudge::Error> {
     match args.command {
         BenchCommand::Run(a) => run_trials(a),
+        BenchCommand::Merge(a) => merge(a),
+        BenchCommand::Report(a) => report(a),
     }
 }
 
@@ -197,4 +226,43 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
     }
     eprintln!("{} trials run ({} solved), appended to {}", ran, solved.into_inner(), args.records.display());
     Ok(if stop.load(Ordering::Relaxed) { Outcome::Failure("interrupted; the finished trials are recorded (--resume continues)".into()) } else { Outcome::Success })
+}
+
+fn io_error(path: &std::path::Path, e: impl std::fmt::Display) -> nudge::Error {
+    nudge::Error::Io { path: path.to_path_buf(), message: e.to_string() }
+}
+
+fn merge(args: MergeArgs) -> Result<Outcome, nudge::Error> {
+    use nudge::bench::io;
+    let records = io::merge(&args.inputs).map_err(|e| usage(e.to_string()))?;
+    io::write_records(&args.out, &records).map_err(|e| io_error(&args.out, e))?;
+    eprintln!("wrote {} ({} records from {} files)", args.out.display(), records.len(), args.inputs.len());
+    Ok(Outcome::Success)
+}
+
+fn report(args: ReportArgs) -> Result<Outcome, nudge::Error> {
+    use nudge::bench::{io, ompl_log, plot, report};
+    let records = io::merge(&args.inputs).map_err(|e| usage(e.to_string()))?;
+    if records.is_empty() {
+        return Err(usage(format!("{}: no records", args.inputs[0].display())));
+    }
+    std::fs::create_dir_all(&args.out_dir).map_err(|e| io_error(&args.out_dir, e))?;
+    let summary = report::summary_markdown(&records, &args.budgets);
+    let summary_path = args.out_dir.join("summary.md");
+    std::fs::write(&summary_path, &summary).map_err(|e| io_error(&summary_path, e))?;
+    for scene in report::scenes(&records) {
+        for (axis, tag) in [(plot::Axis::Iterations, "iterations"), (plot::Axis::Seconds, "seconds")] {
+            for ext in ["png", "svg"] {
+                let out = args.out_dir.join(format!("{scene}-{tag}.{ext}"));
+                plot::success_plot(&records, &scene, axis, &out).map_err(|e| io_error(&out, e))?;
+            }
+        }
+    }
+    let meta = ompl_log::OmplLogMeta { seed: records[0].seed, ..Default::default() };
+    ompl_log::write_ompl_logs(&records, &args.out_dir.join("ompl"), &meta).map_err(|e| io_error(&args.out_dir, e))?;
+    let csv = args.out_dir.join("records.csv");
+    io::write_records(&csv, &records).map_err(|e| io_error(&csv, e))?;
+    print!("{summary}");
+    eprintln!("wrote {} (summary.md, plots, ompl/, records.csv)", args.out_dir.display());
+    Ok(Outcome::Success)
 }
