@@ -111,3 +111,20 @@ fn a_broken_model_json_is_refused() {
     std::fs::write(d.join("model.json"), b"{ not json").unwrap();
     assert_refused(&d, "model.json: not JSON");
 }
+
+#[test]
+fn learned_guidance_is_the_default_when_models_hold_the_robots_model() {
+    // models/gripper/ ships with the repository and matches the gripper of push_one.
+    let dir = temp_dir("default");
+    let out = dir.join("d.json");
+    let o = Command::new(bin()).args(["plan", "scenes/push_one.xml", "--quiet", "--iterations", "1500", "--time-limit", "0", "--out"]).arg(&out).output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let p: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(p["guidance"], "learned");
+    // And an empty models folder falls back to simple.
+    let empty = temp_dir("empty-models");
+    let o = Command::new(bin()).env("NUDGE_MODELS", &empty).args(["plan", "scenes/push_one.xml", "--quiet", "--iterations", "1500", "--time-limit", "0", "--out"]).arg(&out).output().unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let p: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(p["guidance"], "simple");
+}

@@ -16,7 +16,7 @@ fn temp_dir(name: &str) -> PathBuf {
 
 fn plan(scene: &str, algorithm: &str, seed: u64, out: &Path, extra: &[&str]) -> std::process::Output {
     Command::new(bin())
-        .args(["plan", scene, "--algorithm", algorithm, "--seed", &seed.to_string(), "--quiet", "--time-limit", "0", "--out"])
+        .args(["plan", scene, "--algorithm", algorithm, "--guidance", "simple", "--seed", &seed.to_string(), "--quiet", "--time-limit", "0", "--out"])
         .arg(out)
         .args(extra)
         .output()
