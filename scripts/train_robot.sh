@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Retrains a robot's learned guidance end to end, in one command:
+#   scripts/train_robot.sh gripper [--samples N] [--quick]
+# 1. nudge datagen: N pushes (default 200000) of random objects by mjcf/robots/<robot>.xml
+#    -> data/<robot>.npz
+# 2. train/train.py (full profile, or --quick): forward models, policy, MCMC, GAN, ONNX export
+#    checked in onnxruntime -> models/<robot>/ (model.json, *.onnx, loss curves)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+robot="${1:?usage: scripts/train_robot.sh ROBOT [--samples N] [--quick]}"
+shift
+samples=200000
+quick=()
+while [[ $# -gt 0 ]]; do
+    case "$1" in
+        --samples) samples="$2"; shift 2 ;;
+        --quick) quick=(--quick); shift ;;
+        *) echo "scripts/train_robot.sh: unknown option $1" >&2; exit 2 ;;
+    esac
+done
+[[ -f "mjcf/robots/$robot.xml" ]] || { echo "scripts/train_robot.sh: mjcf/robots/$robot.xml does not exist" >&2; exit 2; }
+scripts/setup.sh
+cargo build --release --locked --quiet
+mkdir -p data
+./target/release/nudge datagen --robot "mjcf/robots/$robot.xml" --samples "$samples" --seed 1 --out "data/$robot.npz"
+.venv/bin/python train/train.py --data "data/$robot.npz" --out "models/$robot" --seed 1 "${quick[@]}"
