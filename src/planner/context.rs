@@ -227,10 +227,13 @@ impl<'a> Search<'a> {
     }
 
     /// RANDOMCHOICE over {robot} and the objects, with robot and target biases:
-    /// `None` is the robot, `Some(i)` object i.
-    pub fn choose_target(&mut self) -> Option<usize> {
+    /// `None` is the robot, `Some(i)` object i. The target bias picks among the targets that
+    /// are not yet in their goal in `arrangement` (all targets when every one is).
+    pub fn choose_target(&mut self, arrangement: &[Pose2]) -> Option<usize> {
         let u: f64 = self.rng.gen();
-        let targets: Vec<usize> = self.scene.targets().map(|(i, _)| i).collect();
+        let scene = self.scene.clone();
+        let outside: Vec<usize> = scene.targets().filter(|(i, o)| o.goal.is_some_and(|g| !g.contains(arrangement[*i].x, arrangement[*i].y))).map(|(i, _)| i).collect();
+        let targets: Vec<usize> = if outside.is_empty() { scene.targets().map(|(i, _)| i).collect() } else { outside };
         if u < self.params.robot_bias {
             return None;
         }

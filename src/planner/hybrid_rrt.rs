@@ -52,7 +52,7 @@ fn iteration(search: &mut Search, primitive_probability: f64) {
 
 /// An object-centric primitive for a random object (targets favoured by target_bias).
 fn primitive(search: &mut Search, start: &crate::physics::RestState, desired: &[crate::geometry::Pose2]) -> Vec<(Command, ActionKind)> {
-    let t = match search.choose_target() {
+    let t = match search.choose_target(&start.objects) {
         Some(t) => t,
         None => {
             let m = search.scene.objects.len();

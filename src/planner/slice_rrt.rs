@@ -23,7 +23,7 @@ fn iteration(search: &mut Search) {
     let representative = search.tree.nodes[search.tree.slices[slice].nodes[0]].state.clone();
 
     // 7-11: what to move, and the robot state to go to.
-    let target = search.choose_target();
+    let target = search.choose_target(&representative.objects);
     let robot_goal = match target {
         None => search.uniform_robot_pose(),
         Some(t) => search.generate(&representative, t, &desired[t]),
