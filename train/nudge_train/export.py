@@ -74,8 +74,15 @@ class Graph:
         return self.op("Div", [v, self.op("Sqrt", [self.op("Add", [ss, self.const(np.float32(eps), "eps")])])])
 
     def layer_norm(self, p, x):
-        return self.op("LayerNormalization", [x, self.const(p["g"], "ln_g"), self.const(p["b"], "ln_b")],
-                       axis=-1, epsilon=nets.LN_EPS)
+        """nets.layer_norm op by op (ReduceMean, Sub, Mul, ReduceMean, Add, Sqrt, Div): onnxruntime's
+        fused LayerNormalization computes the variance as E[x^2] - E[x]^2 and differed from JAX by
+        up to ~6e-6 after the generator's output normalisation."""
+        m = self.op("ReduceMean", [x], axes=[-1], keepdims=1)
+        d = self.op("Sub", [x, m])
+        v = self.op("ReduceMean", [self.op("Mul", [d, d])], axes=[-1], keepdims=1)
+        sd = self.op("Sqrt", [self.op("Add", [v, self.const(np.float32(nets.LN_EPS), "eps")])])
+        return self.op("Add", [self.op("Mul", [self.op("Div", [d, sd]), self.const(p["g"], "ln_g")]),
+                               self.const(p["b"], "ln_b")])
 
     def model(self, doc=""):
         g = helper.make_graph(self.nodes, self.name, self.inputs, self.outputs, initializer=self.inits)

@@ -36,6 +36,7 @@ def train(poses, conds, cfg, pos_scale, key, log=print):
     X = jnp.asarray(poses, jnp.float32)
     C = jnp.asarray(conds, jnp.float32)
     bs, latent, gamma, ema = cfg["batch"], cfg["latent"], cfg["r1_gamma"], cfg["ema"]
+    unit_w = cfg["yaw_unit_weight"]
 
     def d_loss(dp, gt, x, c, z):
         cn = nets.normalise(norm, c)
@@ -51,8 +52,11 @@ def train(poses, conds, cfg, pos_scale, key, log=print):
 
     def g_loss(gt, dp, c, z):
         cn = nets.normalise(norm, c)
-        fake = nets.generator({**gt, "norm": norm}, z, c, pos_scale)
-        return jnp.mean(jax.nn.softplus(-nets.discriminator(dp, fake, c, cn, pos_scale)))
+        fake, t = nets.generator({**gt, "norm": norm}, z, c, pos_scale, with_raw=True)
+        # keep the raw yaw vector near unit length: only its direction is used, and normalising a
+        # short vector amplifies float32 rounding (the ONNX check compares to 1e-5)
+        ring = jnp.mean(jnp.square(jnp.sqrt(jnp.sum(t[:, 2:4] ** 2, -1) + 1e-12) - 1.0))
+        return jnp.mean(jax.nn.softplus(-nets.discriminator(dp, fake, c, cn, pos_scale))) + unit_w * ring
 
     chunk = cfg["log_every"]
     n_chunks = max(1, cfg["steps"] // chunk)

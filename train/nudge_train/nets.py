@@ -107,7 +107,7 @@ def init_policy(key, hidden, norm_obs):
     return {"net": init_mlp(key, [11, *hidden, 5], last_scale=0.1), "norm": norm_obs}
 
 
-def policy(params, obs11):
+def policy(params, obs11, with_raw=False):
     """obs (x, y, cos, sin, dx, dy, dyaw, half_x, half_y, mass, friction) -> (vx, vy, vyaw, T)."""
     o = mlp(params["net"], normalise(params["norm"], obs11))
     speed = SPEED_MAX * jax.nn.sigmoid(o[..., 0:1])
@@ -115,7 +115,8 @@ def policy(params, obs11):
     d = d / jnp.sqrt(jnp.sum(d * d, axis=-1, keepdims=True) + DIR_EPS)
     vyaw = VYAW_MAX * jnp.tanh(o[..., 3:4])
     dur = DURATION_MIN + (DURATION_MAX - DURATION_MIN) * jax.nn.sigmoid(o[..., 4:5])
-    return jnp.concatenate([speed * d, vyaw, dur], -1)
+    a = jnp.concatenate([speed * d, vyaw, dur], -1)
+    return (a, o) if with_raw else a
 
 
 def expected_distance(fparams, obs11, action, weights):
@@ -160,6 +161,10 @@ def init_generator(key, hidden, n_blocks, latent, norm_cond):
 ROT_SHIFT = 1e-6
 
 
+def unit_vector(v):
+    return v / jnp.sqrt(jnp.sum(v * v, -1, keepdims=True) + DIR_EPS)
+
+
 def push_frame(cond):
     """(cos, sin) of the desired push direction atan2(dy, dx); (1, 0) when (dx, dy) = 0."""
     dx = cond[..., 0:1] + ROT_SHIFT
@@ -174,7 +179,7 @@ def rotate_pose(pose4, c, s):
     return jnp.concatenate([c * x - s * y, s * x + c * y, c * pc - s * ps, s * pc + c * ps], -1)
 
 
-def generator(params, z, cond, pos_scale):
+def generator(params, z, cond, pos_scale, with_raw=False):
     """(z, cond) -> (x, y, cos yaw, sin yaw) of the robot in the object frame.
     Linear -> LayerNorm -> ReLU, then residual blocks h + ReLU(LN(Linear h)), a linear output and
     tanh; x, y scaled by pos_scale, (cos, sin) normalised to unit length.  (A polar output --
@@ -188,10 +193,10 @@ def generator(params, z, cond, pos_scale):
         h = h + jax.nn.relu(layer_norm(b["ln"], linear(b["lin"], h)))
     t = jnp.tanh(linear(params["out"], h))
     xy = pos_scale * t[..., 0:2]
-    cs = t[..., 2:4]
-    cs = cs / jnp.sqrt(jnp.sum(cs * cs, -1, keepdims=True) + DIR_EPS)
+    cs = unit_vector(t[..., 2:4])
     c, s = push_frame(cond)
-    return rotate_pose(jnp.concatenate([xy, cs], -1), c, s)
+    pose = rotate_pose(jnp.concatenate([xy, cs], -1), c, s)
+    return (pose, t) if with_raw else pose
 
 
 def init_discriminator(key, hidden, n_layers):

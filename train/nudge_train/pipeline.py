@@ -241,8 +241,9 @@ def _export(out_dir, fparams, pparams, gparams, pos_scale, summ, gr, key, export
                            [("sigma2", 3, list(D.DISPLACEMENT_NAMES))]),
     }
     files, checks = {}, {}
-    for name, (model, fn, feed, ins, outs) in specs.items():
+    for name, (model, fn, feed, ins, outs) in specs.items():  # check all before writing any
         checks[name] = export.check(model, fn, feed)
+    for name, (model, fn, feed, ins, outs) in specs.items():
         path = os.path.join(out_dir, f"{name}.onnx")
         blob = model.SerializeToString()
         with open(path, "wb") as f:

@@ -97,15 +97,18 @@ def train(ds, fparams, cfg, goal_range, weights, key, log=print):
         k1, k2 = jax.random.split(k)
         obs = sample_tuples(k1, xr_a, nu_a, bs, mt, mr)
         p = {"net": net, "norm": norm}
-        a = nets.policy(p, obs)
+        a, raw = nets.policy(p, obs, with_raw=True)
         L = jnp.mean(nets.expected_distance(fparams, obs, a, w))
+        # keep the raw direction vector near unit length (only its direction is used; a short one
+        # makes the normalisation ill-conditioned in float32)
+        ring = 1e-3 * jnp.mean(jnp.square(jnp.sqrt(jnp.sum(raw[:, 1:3] ** 2, -1) + 1e-12) - 1.0))
         if beta0 <= 0:
-            return L, L
+            return L + ring, L
         # search-guided warm start: regress towards the best of K candidate actions (Eq. 2)
         o, ao = obs[:n_search], jax.lax.stop_gradient(a[:n_search])
         best = search_best(k2, o, ao, fparams, w, cfg["search_candidates"])
         reg = jnp.mean(jnp.square((a[:n_search] - best) / scale))
-        return L + beta * reg, L
+        return L + ring + beta * reg, L
 
     @jax.jit
     def run_chunk(net, opt_state, norm, k, xr_a, nu_a, step0):

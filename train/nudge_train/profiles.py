@@ -24,11 +24,11 @@ COMMON = {
 FULL = {
     "forward": {"hidden": [64, 64], "epochs": 40, "batch": 512, "lr": 2e-3, "val_fraction": 0.1,
                 "noise": NOISE},
-    "policy": {"hidden": [64, 64], "steps": 6000, "batch": 1024, "lr": 1e-3, "log_every": 100,
+    "policy": {"hidden": [64, 64], "steps": 6000, "batch": 1024, "lr": 3e-3, "log_every": 100,
                "search_batch": 256, "search_candidates": 32, "search_fraction": 0.6, "search_weight": 0.1},
     "mcmc": {"chains": 16384, "burn_in": 400, "samples_per_chain": 16, "thin": 10},
     "gan": {"latent": 5, "hidden": 512, "blocks": 2, "d_hidden": 256, "d_layers": 3, "steps": 8000,
-            "batch": 256, "lr_g": 1e-4, "lr_d": 2e-4, "r1_gamma": 0.01, "ema": 0.999, "log_every": 100},
+            "batch": 256, "lr_g": 1e-4, "lr_d": 2e-4, "r1_gamma": 0.01, "ema": 0.999, "yaw_unit_weight": 1.0, "log_every": 100},
 }
 
 QUICK = {
@@ -38,7 +38,7 @@ QUICK = {
                "search_batch": 128, "search_candidates": 32, "search_fraction": 0.6, "search_weight": 0.1},
     "mcmc": {"chains": 512, "burn_in": 100, "samples_per_chain": 8, "thin": 4},
     "gan": {"latent": 5, "hidden": 64, "blocks": 2, "d_hidden": 64, "d_layers": 2, "steps": 600,
-            "batch": 128, "lr_g": 3e-4, "lr_d": 3e-4, "r1_gamma": 0.01, "ema": 0.99, "log_every": 50},
+            "batch": 128, "lr_g": 3e-4, "lr_d": 3e-4, "r1_gamma": 0.01, "ema": 0.99, "yaw_unit_weight": 1.0, "log_every": 50},
 }
 
 
