@@ -8,5 +8,6 @@ scripts/setup.sh
 cargo build --release --locked
 .venv/bin/python train/test_pipeline.py
 scripts/smoke_learned.sh
-# Last, so that the closing lines are cargo's test summary.
-cargo test --release --locked
+# Last, so that the closing lines are cargo's test summary (--all-targets: there are no doc
+# tests, and their empty run would otherwise close the output).
+cargo test --release --locked --all-targets
