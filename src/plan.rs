@@ -135,6 +135,26 @@ impl PlanAction {
 }
 
 impl Plan {
+    /// A plan of no actions yet for `scene` (its bytes hashed to `scene_sha256`), to be written
+    /// to `out`: the fields that say where it comes from are filled, the run's are empty.
+    pub fn new(scene: &Path, out: &Path, scene_sha256: String, physics_overrides: PhysicsOverrides, timestep: f64, start_qpos: Vec<f64>) -> Plan {
+        Plan {
+            format: FORMAT.into(),
+            scene: scene_path_for_plan(scene, out),
+            scene_sha256,
+            mujoco_version: mujoco_version(),
+            physics_overrides,
+            timestep,
+            algorithm: String::new(),
+            guidance: String::new(),
+            seed: 0,
+            solved: false,
+            stats: serde_json::Value::Null,
+            start_qpos,
+            actions: Vec::new(),
+        }
+    }
+
     /// Reads a plan file.
     ///
     /// # Errors

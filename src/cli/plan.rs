@@ -145,19 +145,13 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     let mut stats = serde_json::to_value(&result.stats).expect("serialisable");
     stats["params"] = serde_json::to_value(&params).expect("serialisable");
     let plan = Plan {
-        format: plan::FORMAT.into(),
-        scene: plan::scene_path_for_plan(&args.scene, &args.out),
-        scene_sha256: sha,
-        mujoco_version: plan::mujoco_version(),
-        physics_overrides: overrides,
-        timestep: scene.timestep,
         algorithm: args.algorithm.name().into(),
         guidance: guidance_name,
         seed: args.seed,
         solved: result.solved,
         stats,
-        start_qpos: scene.start_qpos.clone(),
         actions,
+        ..Plan::new(&args.scene, &args.out, sha, overrides, scene.timestep, scene.start_qpos.clone())
     };
     plan.write(&args.out)?;
     let s = &result.stats;

@@ -78,22 +78,15 @@ pub fn run(args: SimulateArgs) -> Result<Outcome, nudge::Error> {
     }
     let solved = scene.is_goal(&state.objects);
     let plan = Plan {
-        format: plan::FORMAT.into(),
-        scene: plan::scene_path_for_plan(&args.scene, &args.out),
-        scene_sha256: sha,
-        mujoco_version: plan::mujoco_version(),
-        physics_overrides: overrides,
-        timestep: sim.timestep(),
         algorithm: "hand-given".into(),
         guidance: "none".into(),
-        seed: 0,
         solved,
         stats: serde_json::json!({
             "propagations": sim.counters.propagations,
             "mj_steps": sim.counters.mj_steps,
         }),
-        start_qpos: scene.start_qpos.clone(),
         actions,
+        ..Plan::new(&args.scene, &args.out, sha, overrides, sim.timestep(), scene.start_qpos.clone())
     };
     plan.write(&args.out)?;
     eprintln!("wrote {} ({} actions, {})", args.out.display(), plan.actions.len(), if solved { "every target in its goal" } else { "not every target in its goal" });
