@@ -6,6 +6,7 @@ use super::record::{Configuration, ExitReason, TrialRecord};
 use crate::physics::{MujocoPropagator, PropagationSettings};
 use crate::planner::{self, Algorithm, PlannerParams, Silent, StopReason};
 use crate::scene::LoadedScene;
+use rayon::prelude::*;
 use sha2::{Digest, Sha256};
 use std::collections::HashSet;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -66,9 +67,14 @@ struct Job {
     trial: u32,
 }
 
-/// Runs every pending trial; `on_record` is called (under a lock) as each finishes.
-/// Returns the number of trials run. Stops starting new trials when `stop` is set; running
-/// trials end at their next iteration and are recorded as interrupted.
+/// Runs every pending trial on a rayon pool of `plan.threads` workers; `on_record` is called
+/// (under a lock) as each finishes. Returns the number of trials run. Stops starting new trials
+/// when `stop` is set; running trials end at their next iteration and are recorded as
+/// interrupted. Each trial builds its own propagator (its own `MjData`) and draws only from its
+/// own seed, so which worker runs it, and when, does not change its record.
+///
+/// # Errors
+/// The first error of a trial or of `on_record`; no new trial starts after it.
 pub fn run(plan: &BenchPlan, stop: &AtomicBool, on_record: &(dyn Fn(&TrialRecord) -> Result<(), String> + Sync)) -> Result<usize, String> {
     let mut jobs = Vec::new();
     let mut index = 0usize;
@@ -83,39 +89,29 @@ pub fn run(plan: &BenchPlan, stop: &AtomicBool, on_record: &(dyn Fn(&TrialRecord
             }
         }
     }
-    let next = AtomicUsize::new(0);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(plan.threads.max(1))
+        .thread_name(|i| format!("nudge-bench-{i}"))
+        .build()
+        .map_err(|e| format!("cannot start {} worker threads: {e}", plan.threads))?;
     let ran = AtomicUsize::new(0);
-    let error: Mutex<Option<String>> = Mutex::new(None);
+    let failed = AtomicBool::new(false);
     let lock = Mutex::new(());
-    std::thread::scope(|s| {
-        for _ in 0..plan.threads.max(1) {
-            s.spawn(|| loop {
-                if stop.load(Ordering::Relaxed) || error.lock().expect("lock").is_some() {
-                    break;
-                }
-                let k = next.fetch_add(1, Ordering::Relaxed);
-                let Some(job) = jobs.get(k) else { break };
-                match run_trial(plan, job, stop) {
-                    Ok(record) => {
-                        let _guard = lock.lock().expect("lock");
-                        if let Err(e) = on_record(&record) {
-                            *error.lock().expect("lock") = Some(e);
-                            break;
-                        }
-                        ran.fetch_add(1, Ordering::Relaxed);
-                    }
-                    Err(e) => {
-                        *error.lock().expect("lock") = Some(e);
-                        break;
-                    }
-                }
-            });
-        }
+    // One job at a time per worker (`with_max_len(1)`): trials take seconds to minutes, and
+    // workers take the next job as they finish, as a queue would.
+    let result = pool.install(|| {
+        jobs.par_iter().with_max_len(1).try_for_each(|job| {
+            if stop.load(Ordering::Relaxed) || failed.load(Ordering::Relaxed) {
+                return Ok(());
+            }
+            let record = run_trial(plan, job, stop).inspect_err(|_| failed.store(true, Ordering::Relaxed))?;
+            let _guard = lock.lock().unwrap_or_else(|e| e.into_inner());
+            on_record(&record).inspect_err(|_| failed.store(true, Ordering::Relaxed))?;
+            ran.fetch_add(1, Ordering::Relaxed);
+            Ok(())
+        })
     });
-    match error.into_inner().expect("lock") {
-        Some(e) => Err(e),
-        None => Ok(ran.into_inner()),
-    }
+    result.map(|()| ran.into_inner())
 }
 
 fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialRecord, String> {
@@ -130,7 +126,6 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
     let mut sim = MujocoPropagator::new(loaded, plan.settings);
     let r = planner::plan(algorithm, &mut sim, guidance, &plan.params, seed, stop, &mut Silent);
     let s = &r.stats;
-    let search_time = (s.planning_time_s - s.shortcut_time_s).max(1e-12);
     Ok(TrialRecord {
         scene: scene_name.clone(),
         configuration: label,
@@ -155,7 +150,9 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
         planning_time_s: s.planning_time_s,
         physics_time_s: s.physics_time_s,
         guidance_time_s: s.guidance_time_s,
-        physics_share: (s.physics_time_s / search_time).min(1.0),
+        // Over the whole trial: physics_time_s also counts shortcutting's propagations, so
+        // dividing it by the search time alone overshot 1 (and was clamped) for solved trials.
+        physics_share: if s.planning_time_s > 0.0 { (s.physics_time_s / s.planning_time_s).min(1.0) } else { 0.0 },
         exit_reason: match s.stop_reason {
             StopReason::Solved => ExitReason::Solved,
             StopReason::Iterations => ExitReason::Iterations,
@@ -177,6 +174,54 @@ mod tests {
         assert_ne!(a, trial_seed(1, "abc", "slice-rrt:simple", 0));
         assert_ne!(a, trial_seed(1, "slalom", "hybrid-rrt:simple", 0));
         assert_ne!(a, trial_seed(1, "slalom", "slice-rrt:simple", 1));
+    }
+
+    /// rrt on push_one, `trials` trials of `iterations` iterations, on `threads` workers.
+    fn with_plan<T>(trials: u32, iterations: u64, threads: usize, f: impl FnOnce(&BenchPlan) -> T) -> T {
+        let loaded = crate::scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/push_one.xml")).unwrap();
+        let factory = |l: &LoadedScene, g: &str| crate::guidance::build(g, &l.scene, None, std::path::Path::new("models"));
+        let plan = BenchPlan {
+            scenes: vec![("push_one".into(), loaded)],
+            configurations: parse_configurations("rrt").unwrap(),
+            trials,
+            params: PlannerParams { iterations, time_limit_s: 0.0, ..PlannerParams::default() },
+            settings: PropagationSettings::default(),
+            base_seed: 1,
+            threads,
+            shard: (0, 1),
+            done: HashSet::new(),
+            guidance: &factory,
+        };
+        f(&plan)
+    }
+
+    #[test]
+    fn a_failing_record_stops_new_trials_and_is_returned() {
+        let calls = AtomicUsize::new(0);
+        let r = with_plan(6, 1, 2, |plan| {
+            run(plan, &AtomicBool::new(false), &|_| {
+                calls.fetch_add(1, Ordering::SeqCst);
+                Err("disk full".into())
+            })
+        });
+        assert_eq!(r, Err("disk full".to_string()));
+        // At most the trials already running on the two workers finish.
+        assert!((1..=2).contains(&calls.load(Ordering::SeqCst)), "{calls:?}");
+    }
+
+    #[test]
+    fn a_set_stop_flag_starts_no_trial_and_every_trial_runs_otherwise() {
+        let seen = Mutex::new(Vec::new());
+        let on_record = |r: &TrialRecord| {
+            seen.lock().unwrap().push(r.trial);
+            Ok(())
+        };
+        assert_eq!(with_plan(3, 1, 2, |plan| run(plan, &AtomicBool::new(true), &on_record)), Ok(0));
+        assert!(seen.lock().unwrap().is_empty());
+        assert_eq!(with_plan(3, 1, 2, |plan| run(plan, &AtomicBool::new(false), &on_record)), Ok(3));
+        let mut trials = seen.into_inner().unwrap();
+        trials.sort_unstable();
+        assert_eq!(trials, [0, 1, 2]);
     }
 
     #[test]

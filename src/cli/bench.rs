@@ -1,12 +1,12 @@
 use super::Outcome;
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use nudge::bench::record::TrialRecord;
+use nudge::bench::io::RecordFormat;
+use nudge::bench::record::{ExitReason, TrialRecord};
 use nudge::bench::run::{self as bench_run, BenchPlan};
 use nudge::physics::PhysicsOverrides;
 use std::collections::HashSet;
-use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
@@ -110,12 +110,37 @@ fn parse_shard(text: &str) -> Result<(usize, usize), nudge::Error> {
     Ok((k - 1, n))
 }
 
-fn read_done(path: &PathBuf) -> Result<HashSet<(String, String, u32)>, nudge::Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| nudge::Error::Io { path: path.clone(), message: format!("cannot read the records: {e}") })?;
+/// The trials an existing records file holds, for `--resume`: finished trials are skipped,
+/// interrupted ones (Ctrl-C) run again. Every record of a scene and configuration of this run
+/// must have been run with this run's settings, else the file would mix two studies.
+fn read_done(path: &Path, plan: &BenchPlan) -> Result<HashSet<(String, String, u32)>, nudge::Error> {
+    let located = nudge::bench::io::read_located(path).map_err(|e| usage(e.to_string()))?;
+    let labels: Vec<String> = plan.configurations.iter().map(|c| c.label()).collect();
     let mut done = HashSet::new();
-    for (i, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
-        let r: TrialRecord = serde_json::from_str(line).map_err(|e| nudge::Error::Io { path: path.clone(), message: format!("line {}: not a trial record: {e}", i + 1) })?;
-        done.insert((r.scene, r.configuration, r.trial));
+    for (line, r) in located {
+        if plan.scenes.iter().any(|(s, _)| *s == r.scene) && labels.contains(&r.configuration) {
+            let other = |what: String| {
+                nudge::Error::Io {
+                    path: path.to_path_buf(),
+                    message: format!(
+                        "line {line}: trial {} of {} {} was run with {what}; resume with the first run's settings or use another records file",
+                        r.trial, r.scene, r.configuration
+                    ),
+                }
+            };
+            if r.max_iterations != plan.params.iterations {
+                return Err(other(format!("--iterations {}, not --iterations {}", r.max_iterations, plan.params.iterations)));
+            }
+            if r.time_cap_s != plan.params.time_limit_s {
+                return Err(other(format!("--time-cap {}, not --time-cap {}", r.time_cap_s, plan.params.time_limit_s)));
+            }
+            if r.seed != bench_run::trial_seed(plan.base_seed, &r.scene, &r.configuration, r.trial) {
+                return Err(other(format!("another base seed than --seed {}", plan.base_seed)));
+            }
+        }
+        if r.exit_reason != ExitReason::Interrupted {
+            done.insert((r.scene, r.configuration, r.trial));
+        }
     }
     Ok(done)
 }
@@ -127,6 +152,9 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
     }
     let params = super::plan::planner_params(None, &[], Some(args.iterations), Some(args.time_cap))?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?.unwrap_or((0, 1));
+    if !matches!(RecordFormat::of(&args.records), Ok(RecordFormat::JsonLines)) {
+        return Err(usage(format!("--records {}: the records file must be JSON lines (.jsonl)", args.records.display())));
+    }
     let mut scenes = Vec::new();
     for path in &args.scenes {
         let loaded = nudge::open_scene(path, &PhysicsOverrides::default())?;
@@ -139,14 +167,9 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         }
         scenes.push((name, loaded));
     }
-    let done = if args.records.exists() {
-        if !args.resume {
-            return Err(nudge::Error::Io { path: args.records.clone(), message: "the records file exists; pass --resume to add to it".into() });
-        }
-        read_done(&args.records)?
-    } else {
-        HashSet::new()
-    };
+    if args.records.exists() && !args.resume {
+        return Err(nudge::Error::Io { path: args.records.clone(), message: "the records file exists; pass --resume to add to it".into() });
+    }
     let root = nudge::guidance::default_models_root();
     // Check learned guidance is loadable before hours of trials.
     for (name, loaded) in &scenes {
@@ -159,22 +182,7 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
     let models = args.models.clone();
     let factory = |loaded: &nudge::scene::LoadedScene, guidance: &str| nudge::guidance::build(guidance, &loaded.scene, models.as_deref(), &root);
-    let total_here = {
-        let mut n = 0;
-        let mut index = 0;
-        for (s, _) in &scenes {
-            for c in &configurations {
-                for t in 0..args.trials {
-                    if index % shard.1 == shard.0 && !done.contains(&(s.clone(), c.label(), t)) {
-                        n += 1;
-                    }
-                    index += 1;
-                }
-            }
-        }
-        n
-    };
-    let plan = BenchPlan {
+    let mut plan = BenchPlan {
         scenes,
         configurations,
         trials: args.trials,
@@ -183,8 +191,26 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         base_seed: args.seed,
         threads,
         shard,
-        done,
+        done: HashSet::new(),
         guidance: &factory,
+    };
+    if args.records.exists() {
+        plan.done = read_done(&args.records, &plan)?;
+    }
+    let total_here = {
+        let mut n = 0;
+        let mut index = 0;
+        for (s, _) in &plan.scenes {
+            for c in &plan.configurations {
+                for t in 0..plan.trials {
+                    if index % shard.1 == shard.0 && !plan.done.contains(&(s.clone(), c.label(), t)) {
+                        n += 1;
+                    }
+                    index += 1;
+                }
+            }
+        }
+        n
     };
     let stop = Arc::new(AtomicBool::new(false));
     {
@@ -194,23 +220,21 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
     if let Some(dir) = args.records.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| nudge::Error::Io { path: dir.to_path_buf(), message: e.to_string() })?;
     }
-    let file = std::fs::OpenOptions::new()
+    // Create the file now, so that a path that cannot be written fails before any trial.
+    std::fs::OpenOptions::new()
         .create(true)
         .append(true)
         .open(&args.records)
         .map_err(|e| nudge::Error::Io { path: args.records.clone(), message: format!("cannot open the records: {e}") })?;
-    let file = std::sync::Mutex::new(file);
     let bar = (!args.quiet).then(|| {
         let b = ProgressBar::new(total_here as u64);
         b.set_style(ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} trials  {msg}").expect("valid").progress_chars("=> "));
         b
     });
     let solved = std::sync::atomic::AtomicUsize::new(0);
-    let records = args.records.clone();
     let ran = bench_run::run(&plan, &stop, &|r: &TrialRecord| {
-        let line = serde_json::to_string(r).expect("serialisable");
-        let mut f = file.lock().expect("lock");
-        writeln!(f, "{line}").and_then(|_| f.flush()).map_err(|e| format!("{}: cannot append: {e}", records.display()))?;
+        // One line, flushed at once: Ctrl-C (or a crash) keeps every finished trial.
+        nudge::bench::io::append_jsonl(&args.records, r).map_err(|e| e.to_string())?;
         if r.solved {
             solved.fetch_add(1, Ordering::Relaxed);
         }
@@ -220,7 +244,7 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         }
         Ok(())
     })
-    .map_err(|m| nudge::Error::Io { path: args.records.clone(), message: m })?;
+    .map_err(usage)?;
     if let Some(b) = &bar {
         b.finish_and_clear();
     }

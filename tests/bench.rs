@@ -1,0 +1,479 @@
+//! `nudge bench` end to end on `scenes/push_one.xml` with tiny budgets (40 iterations, no time
+//! cap, simple guidance, so no model is needed): records do not depend on the thread count,
+//! `--resume` and `--shard` + `merge` give the same records and summary as one run, Ctrl-C
+//! keeps the finished trials and `--resume` re-runs the interrupted ones, the OMPL log parses,
+//! and bad input exits 2 with one line naming what is wrong.
+//!
+//! Records are compared without their wall-clock fields (`*_s` except the `time_cap_s`
+//! setting, and `physics_share`), as sets sorted by (scene, configuration, trial). One
+//! reference run (2 configurations x 4 trials) is shared by the tests; benchmark processes run
+//! one at a time, each with at most 2 threads.
+
+use serde_json::Value;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::{Mutex, MutexGuard, OnceLock};
+use std::time::{Duration, Instant};
+
+const CONFIGS: &str = "slice-rrt:simple,rrt";
+const ITERATIONS: &str = "40";
+const TRIALS: u32 = 4;
+
+// ---------------------------------------------------------------------------------------------
+// helpers
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn scene() -> String {
+    repo().join("scenes/push_one.xml").display().to_string()
+}
+
+/// A fresh folder under Cargo's temp dir for integration tests, removed when dropped.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> TempDir {
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("nudge-bench-{name}"));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("create temp dir");
+        TempDir(dir)
+    }
+    fn join(&self, p: &str) -> PathBuf {
+        self.0.join(p)
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// One benchmark process at a time (the machine has 2 cores); a failed test does not poison it.
+fn one_at_a_time() -> MutexGuard<'static, ()> {
+    static LOCK: Mutex<()> = Mutex::new(());
+    LOCK.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+struct Out {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+impl std::fmt::Debug for Out {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "exit {}\n--- stdout\n{}\n--- stderr\n{}", self.code, self.stdout, self.stderr)
+    }
+}
+
+fn output(o: std::process::Output, args: &[String]) -> Out {
+    let out = Out { code: o.status.code().unwrap_or(-1), stdout: String::from_utf8_lossy(&o.stdout).into_owned(), stderr: String::from_utf8_lossy(&o.stderr).into_owned() };
+    assert!(!out.stderr.contains("panicked"), "nudge {args:?} panicked: {out:?}");
+    assert!(out.code >= 0, "nudge {args:?} was killed by a signal: {out:?}");
+    out
+}
+
+/// Runs `nudge ARGS` (in the repository, one process at a time).
+fn nudge(args: &[String]) -> Out {
+    let _guard = one_at_a_time();
+    output(Command::new(env!("CARGO_BIN_EXE_nudge")).args(args).current_dir(repo()).output().expect("run nudge"), args)
+}
+
+fn strings(args: &[&str]) -> Vec<String> {
+    args.iter().map(|s| s.to_string()).collect()
+}
+
+/// The arguments of `nudge bench run` on push_one with the tests' budgets; `extra` flags
+/// replace those of the same name (clap refuses a flag given twice) or are added.
+fn run_args(records: &Path, trials: u32, threads: usize, extra: &[&str]) -> Vec<String> {
+    let mut a = strings(&["bench", "run", "--scenes", &scene(), "--configs", CONFIGS, "--iterations", ITERATIONS, "--time-cap", "0", "--seed", "7", "--quiet"]);
+    a.extend(strings(&["--trials", &trials.to_string(), "--threads", &threads.to_string(), "--records", &records.display().to_string()]));
+    let mut i = 0;
+    while i < extra.len() {
+        let flag = extra[i];
+        let value = extra.get(i + 1).filter(|v| !v.starts_with("--"));
+        match (a.iter().position(|x| x == flag), value) {
+            (Some(at), Some(v)) => a[at + 1] = v.to_string(),
+            (Some(_), None) => {}
+            (None, Some(v)) => a.extend(strings(&[flag, v])),
+            (None, None) => a.push(flag.into()),
+        }
+        i += if value.is_some() { 2 } else { 1 };
+    }
+    a
+}
+
+/// `nudge bench run`, which must succeed.
+fn bench_run(records: &Path, trials: u32, threads: usize, extra: &[&str]) -> Out {
+    let args = run_args(records, trials, threads, extra);
+    let out = nudge(&args);
+    assert_eq!(out.code, 0, "nudge {args:?}: {out:?}");
+    out
+}
+
+/// The number of trials `bench run` says it ran.
+fn trials_run(out: &Out) -> usize {
+    let line = out.stderr.lines().find(|l| l.contains("trials run")).unwrap_or_else(|| panic!("no 'trials run' line: {out:?}"));
+    line.split_whitespace().next().and_then(|n| n.parse().ok()).unwrap_or_else(|| panic!("bad line '{line}'"))
+}
+
+/// The raw JSON lines of a records file.
+fn lines(path: &Path) -> Vec<Value> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines().filter(|l| !l.trim().is_empty()).map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{}: {e}: {l}", path.display()))).collect()
+}
+
+/// Wall-clock measurements (and what is derived from them); `time_cap_s` is a setting.
+fn is_timing(field: &str) -> bool {
+    (field.ends_with("_s") && field != "time_cap_s") || field == "physics_share"
+}
+
+fn key(r: &Value) -> (String, String, u64) {
+    (r["scene"].as_str().unwrap().into(), r["configuration"].as_str().unwrap().into(), r["trial"].as_u64().unwrap())
+}
+
+/// Records without timing, sorted by (scene, configuration, trial); a key may occur once.
+fn without_timing(records: &[Value]) -> Vec<Value> {
+    let mut out: Vec<Value> = records
+        .iter()
+        .map(|r| {
+            let mut r = r.clone();
+            r.as_object_mut().expect("a record is an object").retain(|k, _| !is_timing(k));
+            r
+        })
+        .collect();
+    out.sort_by_key(key);
+    for w in out.windows(2) {
+        assert_ne!(key(&w[0]), key(&w[1]), "a trial recorded twice");
+    }
+    out
+}
+
+fn records(path: &Path) -> Vec<Value> {
+    without_timing(&lines(path))
+}
+
+/// `nudge bench report FILES --out-dir DIR`: its stdout (the Markdown summary).
+fn report(inputs: &[&Path], out_dir: &Path) -> String {
+    let mut args = strings(&["bench", "report"]);
+    args.extend(inputs.iter().map(|p| p.display().to_string()));
+    args.extend(strings(&["--out-dir", &out_dir.display().to_string(), "--budgets", "10,20"]));
+    let out = nudge(&args);
+    assert_eq!(out.code, 0, "nudge {args:?}: {out:?}");
+    assert_eq!(std::fs::read_to_string(out_dir.join("summary.md")).unwrap(), out.stdout, "stdout is summary.md");
+    out.stdout
+}
+
+/// The summary without what depends on timing: the table columns of times and physics share,
+/// and the lines of median-time ratios.
+fn summary_without_timing(summary: &str) -> Vec<String> {
+    let mut timing_columns: Vec<usize> = Vec::new();
+    let mut out = Vec::new();
+    for line in summary.lines() {
+        if line.starts_with("- ") {
+            continue;
+        }
+        if let Some(inner) = line.strip_prefix('|') {
+            let cells: Vec<&str> = inner.trim_end_matches('|').split('|').map(str::trim).collect();
+            if cells[0] == "configuration" {
+                timing_columns = cells.iter().enumerate().filter(|(_, c)| c.contains("time to solution") || c.contains("physics share")).map(|(i, _)| i).collect();
+                assert_eq!(timing_columns.len(), 2, "the summary's header changed: {line}");
+            }
+            let kept: Vec<&str> = cells.iter().enumerate().filter(|(i, _)| !timing_columns.contains(i)).map(|(_, c)| *c).collect();
+            out.push(kept.join(" | "));
+        } else {
+            out.push(line.to_string());
+        }
+    }
+    out
+}
+
+/// The reference: one run of every trial with 2 threads, its records file, records and summary.
+struct Reference {
+    _dir: TempDir,
+    file: PathBuf,
+    raw: Vec<Value>,
+    records: Vec<Value>,
+    summary: String,
+}
+
+fn reference() -> &'static Reference {
+    static REFERENCE: OnceLock<Reference> = OnceLock::new();
+    REFERENCE.get_or_init(|| {
+        let dir = TempDir::new("reference");
+        let file = dir.join("all.jsonl");
+        let out = bench_run(&file, TRIALS, 2, &[]);
+        assert_eq!(trials_run(&out), 2 * TRIALS as usize, "{out:?}");
+        let raw = lines(&file);
+        let records = without_timing(&raw);
+        assert_eq!(records.len(), 2 * TRIALS as usize);
+        // The comparisons mean something only when the trials differ.
+        let solved = records.iter().filter(|r| r["solved"] == true).count();
+        assert!(solved > 0 && solved < records.len(), "want solved and unsolved trials, got {solved} of {} solved", records.len());
+        let summary = report(&[&file], &dir.join("report"));
+        Reference { _dir: dir, file, raw, records, summary }
+    })
+}
+
+/// Exit 2, nothing on stdout, exactly one line on stderr: an error line containing every needle.
+fn assert_bad_input(out: &Out, needles: &[&str], what: &str) {
+    assert_eq!(out.code, 2, "{what}: expected exit 2 (bad input): {out:?}");
+    let lines: Vec<&str> = out.stderr.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{what}: expected a one-line message on stderr: {out:?}");
+    assert!(lines[0].starts_with("nudge: error: "), "{what}: {out:?}");
+    for n in needles {
+        assert!(lines[0].contains(n), "{what}: stderr should mention {n:?}: {out:?}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// records do not depend on how the trials are run
+
+#[test]
+fn records_do_not_depend_on_the_thread_count() {
+    let r = reference();
+    let t = TempDir::new("threads");
+    let one = t.join("one.jsonl");
+    let out = bench_run(&one, TRIALS, 1, &[]);
+    assert_eq!(trials_run(&out), r.records.len());
+    assert_eq!(records(&one), r.records, "--threads 1 against --threads 2");
+    // Every trial has its own seed, so the comparison covers different searches.
+    let seeds: BTreeSet<u64> = r.records.iter().map(|x| x["seed"].as_u64().unwrap()).collect();
+    assert_eq!(seeds.len(), r.records.len());
+}
+
+#[test]
+fn resume_adds_the_missing_trials_and_gives_the_same_records_and_summary() {
+    let r = reference();
+    let t = TempDir::new("resume");
+    let file = t.join("r.jsonl");
+    assert_eq!(trials_run(&bench_run(&file, 2, 2, &[])), 4);
+    let first = lines(&file);
+    assert_eq!(first.len(), 4);
+    let out = bench_run(&file, TRIALS, 2, &["--resume"]);
+    assert_eq!(trials_run(&out), 4, "resume runs only the 4 missing trials: {out:?}");
+    let all = lines(&file);
+    assert_eq!(all.len(), 8, "no finished trial is run again");
+    assert_eq!(all[..4], first[..], "resume appends; the first run's lines stay as they were");
+    let new_keys: BTreeSet<_> = all[4..].iter().map(key).collect();
+    let want: BTreeSet<_> = r.records.iter().map(key).filter(|k| k.2 >= 2).collect();
+    assert_eq!(new_keys, want, "resume ran trials 2 and 3 of each configuration");
+    assert_eq!(records(&file), r.records);
+    assert_eq!(summary_without_timing(&report(&[&file], &t.join("report"))), summary_without_timing(&r.summary));
+    // Resuming a complete file runs nothing.
+    assert_eq!(trials_run(&bench_run(&file, TRIALS, 2, &["--resume"])), 0);
+    assert_eq!(lines(&file).len(), 8);
+}
+
+#[test]
+fn two_shards_merged_give_the_same_records_and_summary() {
+    let r = reference();
+    let t = TempDir::new("shards");
+    let (a, b, merged) = (t.join("a.jsonl"), t.join("b.jsonl"), t.join("merged.jsonl"));
+    bench_run(&a, TRIALS, 1, &["--shard", "1/2"]);
+    bench_run(&b, TRIALS, 2, &["--shard", "2/2"]);
+    let (ka, kb): (BTreeSet<_>, BTreeSet<_>) = (lines(&a).iter().map(key).collect(), lines(&b).iter().map(key).collect());
+    assert_eq!((ka.len(), kb.len()), (4, 4), "each shard runs half of the trials");
+    assert!(ka.is_disjoint(&kb), "the shards share trials: {ka:?} {kb:?}");
+    let args = strings(&["bench", "merge", &a.display().to_string(), &b.display().to_string(), "--out", &merged.display().to_string()]);
+    let out = nudge(&args);
+    assert_eq!(out.code, 0, "{out:?}");
+    assert_eq!(records(&merged), r.records);
+    assert_eq!(summary_without_timing(&report(&[&merged], &t.join("merged-report"))), summary_without_timing(&r.summary));
+    // The report merges its inputs itself.
+    assert_eq!(summary_without_timing(&report(&[&a, &b], &t.join("report"))), summary_without_timing(&r.summary));
+}
+
+#[test]
+fn ctrl_c_keeps_the_finished_trials_and_resume_reruns_the_interrupted_ones() {
+    let r = reference();
+    let t = TempDir::new("interrupt");
+    let file = t.join("i.jsonl");
+    // rrt only: its unsolved trials search for the whole budget, so the signal most likely
+    // lands in a search (an interrupted trial), not in shortcutting.
+    let mut args = run_args(&file, TRIALS, 1, &[]);
+    let at = args.iter().position(|a| a == CONFIGS).unwrap();
+    args[at] = "rrt".into();
+    let out = {
+        let _guard = one_at_a_time();
+        let mut child: Child = Command::new(env!("CARGO_BIN_EXE_nudge")).args(&args).current_dir(repo()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("run nudge");
+        let started = Instant::now();
+        while std::fs::read_to_string(&file).map(|s| s.lines().count()).unwrap_or(0) == 0 && started.elapsed() < Duration::from_secs(60) {
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().expect("run kill");
+        assert!(kill.success());
+        let waited = Instant::now();
+        while child.try_wait().expect("wait").is_none() {
+            assert!(waited.elapsed() < Duration::from_secs(30), "nudge did not stop after SIGINT");
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        output(child.wait_with_output().expect("wait"), &args)
+    };
+    let kept = lines(&file);
+    let finished: Vec<&Value> = kept.iter().filter(|x| x["exit_reason"] != "interrupted").collect();
+    let interrupted = kept.len() - finished.len();
+    if finished.len() < TRIALS as usize {
+        assert_eq!(out.code, 1, "an interrupted run exits 1: {out:?}");
+        assert!(out.stderr.contains("interrupted; the finished trials are recorded"), "{out:?}");
+    }
+    assert!(!finished.is_empty(), "the first trial finished before the signal");
+    let want: Vec<Value> = r.records.iter().filter(|x| x["configuration"] == "rrt").cloned().collect();
+    let finished_keys: BTreeSet<_> = finished.iter().map(|x| key(x)).collect();
+    // Finished trials are recorded as one run records them.
+    let finished_records = without_timing(&finished.iter().map(|x| (*x).clone()).collect::<Vec<_>>());
+    let want_finished: Vec<Value> = want.iter().filter(|x| finished_keys.contains(&key(x))).cloned().collect();
+    assert_eq!(finished_records, want_finished);
+
+    eprintln!("SIGINT after the first trial: {} finished, {interrupted} interrupted", finished.len());
+    let out = bench_run(&file, TRIALS, 1, &["--configs", "rrt", "--resume"]);
+    assert_eq!(trials_run(&out), TRIALS as usize - finished.len(), "resume re-runs the {interrupted} interrupted and the unstarted trials, not the finished ones: {out:?}");
+    let merged = t.join("merged.jsonl");
+    let m = nudge(&strings(&["bench", "merge", &file.display().to_string(), "--out", &merged.display().to_string()]));
+    assert_eq!(m.code, 0, "{m:?}");
+    assert_eq!(records(&merged), want, "after resuming, the records are those of one uninterrupted run ({interrupted} were interrupted)");
+}
+
+// ---------------------------------------------------------------------------------------------
+// what the report writes
+
+#[test]
+fn the_ompl_log_parses_and_holds_every_trial() {
+    let r = reference();
+    let t = TempDir::new("ompl");
+    report(&[&r.file], &t.join("report"));
+    let log = t.join("report/ompl/push_one.log");
+    let text = std::fs::read_to_string(&log).unwrap_or_else(|e| panic!("{}: {e}", log.display()));
+    let planners = nudge::bench::ompl_log::parse_ompl_log(&text).unwrap_or_else(|e| panic!("{}: {e}\n{text}", log.display()));
+    let names: Vec<&str> = planners.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, ["slice-rrt:simple", "rrt"]);
+    for (name, runs) in &planners {
+        let mut want: Vec<&Value> = r.raw.iter().filter(|x| x["configuration"] == name.as_str()).collect();
+        want.sort_by_key(|x| x["trial"].as_u64());
+        assert_eq!(runs.len(), want.len(), "{name}: one run per trial");
+        for (run, w) in runs.iter().zip(want) {
+            let solved = w["solved"] == true;
+            assert_eq!(run["trial"], w["trial"].to_string(), "{name}");
+            assert_eq!(run["solved"], if solved { "1" } else { "0" }, "{name}");
+            for (property, field) in [("iterations", "iterations"), ("propagations", "propagations"), ("mj_steps", "mj_steps"), ("graph states", "nodes"), ("slices", "slices")] {
+                assert_eq!(run[property], w[field].to_string(), "{name} trial {}: {property}", w["trial"]);
+            }
+            assert_eq!(run["solution length"], if solved { w["plan_actions"].to_string() } else { String::new() }, "{name}");
+            let time: f64 = run["time"].parse().unwrap();
+            assert_eq!(time, w["first_solution_time_s"].as_f64().unwrap_or_else(|| w["planning_time_s"].as_f64().unwrap()));
+        }
+    }
+    // The format itself, checked here line by line rather than only through the crate's reader.
+    let ls: Vec<&str> = text.lines().collect();
+    assert!(ls[0].starts_with("nudge version "), "{}", ls[0]);
+    assert_eq!(ls[1], "Experiment push_one");
+    assert!(ls[2].starts_with("Running on ") && ls[2].split_whitespace().count() == 3, "{}", ls[2]);
+    assert!(ls[3].starts_with("Starting at "));
+    assert_eq!(ls[4], "<<<|");
+    let end = ls.iter().position(|l| *l == "|>>>").expect("the setup block ends");
+    let header = &ls[end + 1..end + 9];
+    assert!(header[0].ends_with(" is the random seed") && header[0].split_whitespace().next().unwrap().parse::<u64>().is_ok(), "{}", header[0]);
+    assert_eq!(header[1..4], ["inf seconds per run", "0 MB per run", "4 runs per planner"]);
+    assert!(header[4].ends_with(" seconds spent to collect the data"));
+    assert_eq!(header[5..], ["1 enum type", "status|solved|iteration budget|time limit|interrupted", "2 planners"]);
+    let mut i = end + 9;
+    for name in ["slice-rrt:simple", "rrt"] {
+        assert_eq!(ls[i], name);
+        let n: usize = ls[i + 1].strip_suffix(" common properties").expect("common properties").parse().unwrap();
+        assert!(ls[i + 2..i + 2 + n].iter().all(|l| l.contains(" = ")));
+        i += 2 + n;
+        let n: usize = ls[i].strip_suffix(" properties for each run").expect("run properties").parse().unwrap();
+        for l in &ls[i + 1..i + 1 + n] {
+            let ty = l.rsplit(' ').next().unwrap();
+            assert!(["BOOLEAN", "INTEGER", "REAL", "ENUM"].contains(&ty), "property line '{l}'");
+        }
+        i += 1 + n;
+        assert_eq!(ls[i], "4 runs");
+        for l in &ls[i + 1..i + 5] {
+            assert!(l.ends_with("; ") && l.matches("; ").count() == n, "run line '{l}' should hold {n} values each followed by '; '");
+        }
+        assert_eq!(ls[i + 5], ".");
+        i += 6;
+    }
+    assert_eq!(i, ls.len(), "nothing after the last planner");
+}
+
+#[test]
+fn the_reports_csv_reads_back_to_the_same_records_bit_for_bit() {
+    let r = reference();
+    let t = TempDir::new("csv");
+    report(&[&r.file], &t.join("report"));
+    let back = t.join("back.jsonl");
+    let out = nudge(&strings(&["bench", "merge", &t.join("report/records.csv").display().to_string(), "--out", &back.display().to_string()]));
+    assert_eq!(out.code, 0, "{out:?}");
+    let mut want = r.raw.clone();
+    want.sort_by_key(key);
+    assert_eq!(lines(&back), want, "timing included");
+}
+
+// ---------------------------------------------------------------------------------------------
+// bad input: exit 2, one line naming what is wrong, no trial run
+
+#[test]
+fn bad_bench_input_exits_2_naming_what_is_wrong() {
+    let t = TempDir::new("bad");
+    let file = t.join("x.jsonl");
+    let run = |extra: &[&str], needles: &[&str]| {
+        let out = nudge(&run_args(&file, 2, 1, extra));
+        assert_bad_input(&out, needles, &format!("{extra:?}"));
+        assert!(!file.exists(), "{extra:?}: no records for bad input");
+    };
+    run(&["--shard", "3/2"], &["--shard", "3/2"]);
+    run(&["--shard", "0/2"], &["--shard", "0/2"]);
+    run(&["--shard", "half"], &["--shard", "half"]);
+    run(&["--configs", "slice-rrt:simple,astar:simple"], &["--configs", "astar"]);
+    run(&["--configs", "slice-rrt:magic"], &["--configs", "slice-rrt:magic"]);
+    run(&["--scenes", "nosuch.xml"], &["nosuch.xml"]);
+    run(&["--trials", "0"], &["--trials"]);
+    // A records file must be JSON lines: `report` and `merge` read a `.csv` as CSV.
+    let csv = t.join("x.csv");
+    let out = nudge(&run_args(&csv, 2, 1, &[]));
+    assert_bad_input(&out, &["x.csv", ".jsonl"], "--records x.csv");
+    assert!(!csv.exists());
+}
+
+#[test]
+fn an_existing_records_file_needs_resume_and_the_same_settings() {
+    let t = TempDir::new("settings");
+    let file = t.join("s.jsonl");
+    let small = ["--configs", "rrt", "--iterations", "2"];
+    assert_eq!(trials_run(&bench_run(&file, 1, 1, &small)), 1);
+    let before = std::fs::read_to_string(&file).unwrap();
+    let name = file.display().to_string();
+    let out = nudge(&run_args(&file, 1, 1, &small));
+    assert_bad_input(&out, &[&name, "--resume"], "an existing file without --resume");
+    // Resuming with another budget, seed or time cap would mix trials of two studies.
+    for (extra, needle) in [(&["--iterations", "3"][..], "--iterations"), (&["--seed", "8"][..], "--seed"), (&["--time-cap", "100"][..], "--time-cap")] {
+        let mut flags = small.to_vec();
+        flags.push("--resume");
+        flags.extend(extra);
+        let out = nudge(&run_args(&file, 2, 1, &flags));
+        assert_bad_input(&out, &[&name, needle], &format!("{extra:?}"));
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), before, "bad input leaves the records as they were");
+}
+
+#[test]
+fn merging_conflicting_records_exits_2_naming_both_files() {
+    let r = reference();
+    let t = TempDir::new("conflict");
+    let other = t.join("other.jsonl");
+    // The same trial with another outcome, e.g. from a run with other settings.
+    let mut changed = r.raw.clone();
+    let n = changed[0]["iterations"].as_u64().unwrap();
+    changed[0]["iterations"] = (n + 1).into();
+    std::fs::write(&other, changed.iter().map(|v| format!("{v}\n")).collect::<String>()).unwrap();
+    let (a, b) = (r.file.display().to_string(), other.display().to_string());
+    let out = nudge(&strings(&["bench", "merge", &a, &b, "--out", &t.join("m.jsonl").display().to_string()]));
+    assert_bad_input(&out, &["conflicting records", &a, &b, "iterations"], "merge");
+    assert!(!t.join("m.jsonl").exists());
+}
