@@ -6,6 +6,13 @@
 //! generator `z (B, latent)`, `cond (B, 7) = (dx, dy, dyaw, half_x, half_y, mass, friction)` ->
 //! `pose (B, 4) = (x, y, cos yaw, sin yaw)`; policy `obs (B, 11) = (x, y, cos, sin of the robot,
 //! dx, dy, dyaw, half_x, half_y, mass, friction)` -> `action (B, 4) = (vx, vy, vyaw, duration)`.
+//!
+//! The networks were trained for desired displacements up to the range that model.json records
+//! (`desired_displacement_range`: about one push, e.g. 0.29 m and 0.5 rad). The planner's
+//! desired object states lie anywhere in the workspace, with any yaw, so the desired
+//! displacement is brought into that range before it goes in: the translation is shortened
+//! along its direction and the rotation clamped, like an RRT's step size. Outside the range
+//! the networks would extrapolate, and what they return there is not what they learned.
 
 use super::{ActionLimits, Command, Generator, ObjectQuery, Policy};
 use crate::geometry::Pose2;
@@ -120,15 +127,43 @@ pub fn find_for_robot(models_root: &Path, scene: &Scene) -> Option<PathBuf> {
     dirs.into_iter().find(|d| read_info(d).is_ok_and(|(i, _)| i.signature == scene.robot.signature))
 }
 
+/// The largest desired displacement the networks were trained for (`None`: no limit).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DisplacementRange {
+    pub max_translation: f64,
+    pub max_rotation: f64,
+}
+
+impl DisplacementRange {
+    /// Reads `desired_displacement_range` of model.json; a model without it is used unclamped.
+    fn from_json(json: &serde_json::Value, path: &Path) -> Result<Option<DisplacementRange>, ModelError> {
+        let Some(r) = json.get("desired_displacement_range") else { return Ok(None) };
+        let get = |k: &str| r.get(k).and_then(serde_json::Value::as_f64).filter(|v| v.is_finite() && *v > 0.0);
+        match (get("max_translation_m"), get("max_rotation_rad")) {
+            (Some(max_translation), Some(max_rotation)) => Ok(Some(DisplacementRange { max_translation, max_rotation })),
+            _ => Err(invalid(path, "desired_displacement_range needs positive max_translation_m and max_rotation_rad")),
+        }
+    }
+
+    /// The displacement shortened along its direction and its rotation clamped into the range.
+    pub fn clamp(&self, d: Pose2) -> Pose2 {
+        let len = d.x.hypot(d.y);
+        let s = if len > self.max_translation { self.max_translation / len } else { 1.0 };
+        Pose2::new(d.x * s, d.y * s, d.yaw.clamp(-self.max_rotation, self.max_rotation))
+    }
+}
+
 pub struct LearnedGenerator {
     session: Session,
     spec: NetworkSpec,
     latent: usize,
+    range: Option<DisplacementRange>,
 }
 
 pub struct LearnedPolicy {
     session: Session,
     spec: NetworkSpec,
+    range: Option<DisplacementRange>,
 }
 
 /// Loads the generator and policy of a model folder, checking that it was trained for the
@@ -158,8 +193,9 @@ pub fn load(dir: &Path, scene: &Scene) -> Result<(LearnedGenerator, LearnedPolic
     };
     expect(&gen, &[("z", latent), ("cond", 7)], 4, "generator")?;
     expect(&pol, &[("obs", 11)], 4, "policy")?;
-    let generator = LearnedGenerator { session: open_session(&gen)?, spec: gen, latent };
-    let policy = LearnedPolicy { session: open_session(&pol)?, spec: pol };
+    let range = DisplacementRange::from_json(&json, &path)?;
+    let generator = LearnedGenerator { session: open_session(&gen)?, spec: gen, latent, range };
+    let policy = LearnedPolicy { session: open_session(&pol)?, spec: pol, range };
     // A dry run catches graphs whose real shapes disagree with model.json.
     let mut g = generator;
     let mut p = policy;
@@ -177,8 +213,9 @@ impl SeedConst for rand_chacha::ChaCha8Rng {
     }
 }
 
-fn condition(q: &ObjectQuery) -> [f32; 7] {
+fn condition(q: &ObjectQuery, range: Option<DisplacementRange>) -> [f32; 7] {
     let d = q.object.relative(&q.desired);
+    let d = range.map_or(d, |r| r.clamp(d));
     let p = q.properties;
     [d.x as f32, d.y as f32, d.yaw as f32, p.half_extents[0] as f32, p.half_extents[1] as f32, p.mass as f32, p.friction as f32]
 }
@@ -204,7 +241,7 @@ impl Generator for LearnedGenerator {
         self.sample_many(query, 1, rng)[0]
     }
     fn sample_many(&mut self, query: &ObjectQuery, n: usize, rng: &mut dyn RngCore) -> Vec<Pose2> {
-        let cond = condition(query);
+        let cond = condition(query, self.range);
         match self.run(&cond, n.max(1), rng) {
             Ok(local) => local.iter().map(|l| query.object.compose(l)).collect(),
             // The dry run at load time checked the graph; a failure here is not input-driven.
@@ -233,7 +270,7 @@ impl LearnedPolicy {
 impl Policy for LearnedPolicy {
     fn action(&mut self, robot: &Pose2, q: &ObjectQuery, limits: &ActionLimits) -> Command {
         let r = q.object.relative(robot);
-        let c = condition(q);
+        let c = condition(q, self.range);
         let obs = [r.x as f32, r.y as f32, r.yaw.cos() as f32, r.yaw.sin() as f32, c[0], c[1], c[2], c[3], c[4], c[5], c[6]];
         let out = match self.run(&[obs]) {
             Ok(o) => o[0],
@@ -244,5 +281,34 @@ impl Policy for LearnedPolicy {
     }
     fn name(&self) -> &str {
         "learned"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_far_displacement_is_shortened_along_its_direction_and_its_rotation_clamped() {
+        let r = DisplacementRange { max_translation: 0.3, max_rotation: 0.5 };
+        let c = r.clamp(Pose2::new(1.2, -1.6, 2.5));
+        assert!((c.x.hypot(c.y) - 0.3).abs() < 1e-12);
+        assert!((c.y.atan2(c.x) - (-1.6f64).atan2(1.2)).abs() < 1e-12);
+        assert_eq!(c.yaw, 0.5);
+        assert_eq!(r.clamp(Pose2::new(0.0, 0.0, -3.0)).yaw, -0.5);
+        // within the range, nothing changes
+        let inside = Pose2::new(0.1, 0.2, -0.3);
+        assert_eq!(r.clamp(inside), inside);
+    }
+
+    #[test]
+    fn the_range_is_read_from_model_json_and_a_broken_one_is_refused() {
+        let p = Path::new("model.json");
+        let ok = serde_json::json!({"desired_displacement_range": {"max_translation_m": 0.25, "max_rotation_rad": 0.4}});
+        assert_eq!(DisplacementRange::from_json(&ok, p).unwrap(), Some(DisplacementRange { max_translation: 0.25, max_rotation: 0.4 }));
+        assert_eq!(DisplacementRange::from_json(&serde_json::json!({}), p).unwrap(), None);
+        let bad = serde_json::json!({"desired_displacement_range": {"max_translation_m": -1.0, "max_rotation_rad": 0.4}});
+        let e = DisplacementRange::from_json(&bad, p).unwrap_err().to_string();
+        assert!(e.contains("model.json") && e.contains("max_translation_m"), "{e}");
     }
 }

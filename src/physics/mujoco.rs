@@ -23,6 +23,8 @@ enum GeomRole {
 pub struct StepCounters {
     pub propagations: u64,
     pub mj_steps: u64,
+    /// The part of `mj_steps` spent waiting for rest after pushes (ctrl = 0).
+    pub settle_steps: u64,
     pub collision_queries: u64,
 }
 
@@ -261,6 +263,7 @@ impl Propagator for MujocoPropagator {
                 };
             }
             self.step();
+            self.counters.settle_steps += 1;
             settle += 1;
             let step = action.push_steps + settle - 1;
             if let Some(why) = self.check_step(step, &warnings) {

@@ -134,6 +134,7 @@ impl<'a> Search<'a> {
         let c = self.sim.counters;
         self.stats.propagations = c.propagations;
         self.stats.mj_steps = c.mj_steps;
+        self.stats.settle_steps = c.settle_steps;
         self.stats.collision_queries = c.collision_queries;
         self.stats.nodes = self.tree.nodes.len();
         self.stats.slices = self.tree.slices.len();

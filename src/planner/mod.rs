@@ -26,6 +26,8 @@ pub struct Stats {
     pub propagations: u64,
     pub invalid_propagations: u64,
     pub mj_steps: u64,
+    /// The part of `mj_steps` spent waiting for rest after pushes.
+    pub settle_steps: u64,
     pub collision_queries: u64,
     pub nodes: usize,
     pub slices: usize,
