@@ -61,7 +61,8 @@ pub struct TrialRecord {
     pub planning_time_s: f64,
     pub physics_time_s: f64,
     pub guidance_time_s: f64,
-    /// physics_time_s / search time (without shortcutting).
+    /// physics_time_s / planning_time_s: the share of the whole trial (search and shortcutting)
+    /// spent in MuJoCo.
     pub physics_share: f64,
     pub exit_reason: ExitReason,
 }
