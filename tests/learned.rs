@@ -41,7 +41,14 @@ fn learned_guidance_solves_push_one_and_replays() {
         assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
         let p: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
         assert_eq!(p["guidance"], "learned");
-        assert!(p["stats"]["guidance_time_s"].as_f64().unwrap() > 0.0);
+        let s = &p["stats"];
+        assert!(s["guidance_time_s"].as_f64().unwrap() > 0.0);
+        // Generator and policy are counted and timed apart; guidance time is their sum.
+        let (gq, pq) = (s["generator_queries"].as_u64().unwrap(), s["policy_queries"].as_u64().unwrap());
+        assert!(gq > 0 && pq > 0, "{s}");
+        assert_eq!(s["generator_samples"].as_u64().unwrap(), gq * s["params"]["generator_tries"].as_u64().unwrap(), "{s}");
+        let (gt, pt) = (s["generator_time_s"].as_f64().unwrap(), s["policy_time_s"].as_f64().unwrap());
+        assert!(gt > 0.0 && pt > 0.0 && (s["guidance_time_s"].as_f64().unwrap() - (gt + pt)).abs() <= 1e-12, "{s}");
         let r = Command::new(bin()).arg("replay").arg(&out).output().unwrap();
         assert_eq!(r.status.code(), Some(0));
     }
@@ -127,4 +134,43 @@ fn learned_guidance_is_the_default_when_models_hold_the_robots_model() {
     assert_eq!(o.status.code(), Some(0));
     let p: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(p["guidance"], "simple");
+}
+
+fn bench_guidance(args: &[&str]) -> std::process::Output {
+    Command::new(bin()).arg("bench-guidance").args(args).output().unwrap()
+}
+
+#[test]
+fn bench_guidance_refuses_a_bad_models_folder_and_another_robot_in_one_line() {
+    let missing = temp_dir("bench-missing").join("nothing-here");
+    let cases = [
+        (vec!["--robot", "mjcf/robots/gripper.xml", "--models", missing.to_str().unwrap()], "no trained model here"),
+        (vec!["--robot", "mjcf/robots/disk.xml", "--models", "tests/fixtures/model_tiny"], "trained for another robot"),
+        (vec!["--robot", "mjcf/robots/no_such_robot.xml"], "cannot read the robot"),
+        (vec!["--robot", "mjcf/robots/gripper.xml", "--queries", "0"], "--queries"),
+    ];
+    for (args, needle) in cases {
+        let o = bench_guidance(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.starts_with("nudge: error: ") && err.contains(needle), "{args:?}: expected '{needle}' in: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(o.stdout.is_empty(), "{args:?}");
+    }
+}
+
+#[test]
+fn bench_guidance_reports_every_batch_size_as_json() {
+    let o = bench_guidance(&["--robot", "mjcf/robots/gripper.xml", "--models", "tests/fixtures/model_tiny", "--queries", "5", "--json"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = rows.as_array().unwrap();
+    // learned and simple: generator at 1, 5 (generator_tries), 64, 256, then the policy.
+    assert_eq!(rows.len(), 10, "{rows:?}");
+    let keys: Vec<(String, String, u64)> = rows.iter().map(|r| (r["guidance"].as_str().unwrap().into(), r["query"].as_str().unwrap().into(), r["batch"].as_u64().unwrap())).collect();
+    assert_eq!(keys[..5], [("learned".into(), "generator".into(), 1), ("learned".into(), "generator".into(), 5), ("learned".into(), "generator".into(), 64), ("learned".into(), "generator".into(), 256), ("learned".into(), "policy".into(), 1)]);
+    for r in rows {
+        assert_eq!(r["calls"], 5);
+        assert!(r["median_us_per_call"].as_f64().unwrap() > 0.0 && r["mean_us_per_sample"].as_f64().unwrap() > 0.0, "{r}");
+    }
 }

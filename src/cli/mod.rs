@@ -1,6 +1,7 @@
 //! Command-line arguments, parsed once into validated settings, and the commands.
 
 mod bench;
+mod bench_guidance;
 mod bench_physics;
 mod datagen;
 mod eval_guidance;
@@ -44,6 +45,8 @@ pub enum Command {
     EvalGuidance(eval_guidance::EvalArgs),
     /// Measure the MuJoCo bridge: bare mj_step rate against propagate, side by side.
     BenchPhysics(bench_physics::BenchPhysicsArgs),
+    /// Measure guidance latency: generator per call and per sample by batch size, policy per query.
+    BenchGuidance(bench_guidance::BenchGuidanceArgs),
     /// Draw a scene or a plan top-down (.svg, .png, or an animated .gif of a plan).
     Render(render::RenderArgs),
     /// Re-simulate a plan and check that it reproduces (to 1e-9) and reaches every goal.
@@ -57,6 +60,7 @@ pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
         Command::Replay(a) => replay::run(a),
         Command::Plan(a) => plan::run(a),
         Command::BenchPhysics(a) => bench_physics::run(a),
+        Command::BenchGuidance(a) => bench_guidance::run(a),
         Command::Datagen(a) => datagen::run(a),
         Command::Bench(a) => bench::run(a),
         Command::EvalGuidance(a) => eval_guidance::run(a),

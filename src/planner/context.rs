@@ -254,7 +254,11 @@ impl<'a> Search<'a> {
         let t = Instant::now();
         let tries = self.params.generator_tries as usize;
         let samples = self.guidance.generator.sample_many(&query, tries, &mut self.rng);
-        self.stats.guidance_time_s += t.elapsed().as_secs_f64();
+        let dt = t.elapsed().as_secs_f64();
+        self.stats.generator_time_s += dt;
+        self.stats.guidance_time_s = self.stats.generator_time_s + self.stats.policy_time_s;
+        self.stats.generator_queries += 1;
+        self.stats.generator_samples += samples.len() as u64;
         let t = Instant::now();
         let mut chosen = *samples.last().expect("at least one try");
         for s in &samples {
@@ -273,7 +277,10 @@ impl<'a> Search<'a> {
         let query = ObjectQuery { object: *object_pose, desired: *desired, properties: &props };
         let t = Instant::now();
         let c = self.guidance.policy.action(robot, &query, &self.limits);
-        self.stats.guidance_time_s += t.elapsed().as_secs_f64();
+        let dt = t.elapsed().as_secs_f64();
+        self.stats.policy_time_s += dt;
+        self.stats.guidance_time_s = self.stats.generator_time_s + self.stats.policy_time_s;
+        self.stats.policy_queries += 1;
         Command { ctrl: self.limits.clamp_velocity(c.ctrl), duration: self.limits.clamp_duration(c.duration) }
     }
 }

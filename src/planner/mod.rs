@@ -41,7 +41,18 @@ pub struct Stats {
     pub shortcuts_accepted: u32,
     pub planning_time_s: f64,
     pub physics_time_s: f64,
+    /// `generator_time_s + policy_time_s`.
     pub guidance_time_s: f64,
+    /// Wall-clock inside the generator's `sample_many` (all queries).
+    pub generator_time_s: f64,
+    /// Wall-clock inside the policy's `action` (all queries).
+    pub policy_time_s: f64,
+    /// Generator queries (calls of `sample_many`, one per QUERYGENERATOR).
+    pub generator_queries: u64,
+    /// Robot states the generator drew in total (`generator_tries` per query).
+    pub generator_samples: u64,
+    /// Policy queries (one action each).
+    pub policy_queries: u64,
     pub tree_time_s: f64,
     pub shortcut_time_s: f64,
 }
