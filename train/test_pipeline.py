@@ -96,6 +96,30 @@ class DataErrors(unittest.TestCase):
                 self.assertIn(name, str(cm.exception))
 
 
+    def test_round_objects_lose_their_rotation_target(self):
+        ds = D.load(DATA)
+        ds.nu = ds.nu.copy()
+        ds.dx_o = ds.dx_o.copy()
+        ds.nu[:10, 1] = ds.nu[:10, 0]  # ten round objects
+        ds.nu[10:, 1] = ds.nu[10:, 0] + 0.01
+        ds.dx_o[:, 2] = 0.3
+        self.assertEqual(D.ignore_round_yaw(ds), 10)
+        self.assertTrue(np.all(ds.dx_o[:10, 2] == 0.0))
+        self.assertTrue(np.all(ds.dx_o[10:, 2] == 0.3))
+        self.assertTrue(any("round objects" in n for n in ds.notes))
+
+    def test_bad_flags_exit_2(self):
+        from nudge_train import pipeline
+
+        for argv in (["--distance-weights", "0", "0", "1"], ["--distance-weights", "1", "1", "-0.1"],
+                     ["--lambda", "0"]):
+            with self.subTest(argv):
+                with self.assertRaises(SystemExit) as cm:
+                    pipeline.main_argv(["--data", DATA, "--out", os.path.join(TMP, "never")] + argv)
+                self.assertEqual(cm.exception.code, 2)
+                self.assertFalse(os.path.exists(os.path.join(TMP, "never")))
+
+
 class Export(unittest.TestCase):
     """Untrained networks: every ONNX graph equals its JAX function, and a broken one is caught."""
 

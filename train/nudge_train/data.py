@@ -156,6 +156,28 @@ def load(path: str, min_rows: int = 64) -> Dataset:
                    x_r=x_r, nu=nu, u=u, dx_o=dx, notes=notes)
 
 
+def round_rows(ds: Dataset) -> np.ndarray:
+    """Rows whose object is round (a cylinder): `nudge datagen` writes a cylinder's radius as both
+    half-extents, and draws a box's two half-extents independently, so exact equality marks it."""
+    return ds.nu[:, 0] == ds.nu[:, 1]
+
+
+def ignore_round_yaw(ds: Dataset) -> int:
+    """Sets the rotation target of round objects to 0 and returns how many rows that touched.
+
+    A cylinder's yaw is not observable from its shape and does not matter to any goal; what it
+    turns by in a push depends on contact details nobody can predict (rolling and torsional
+    friction), so it is noise with a spread of about 1 rad. Left in, it becomes f_sigma2's
+    largest term: with the yaw weight 0.1 of the distance, its variance outweighs the position
+    error of any push, and the policy learns that not pushing is best."""
+    r = round_rows(ds)
+    if r.any():
+        ds.dx_o = ds.dx_o.copy()
+        ds.dx_o[r, 2] = 0.0
+        ds.notes.append(f"rotation target of {int(r.sum())} rows with round objects (half_x == half_y) set to 0")
+    return int(r.sum())
+
+
 def box_clearance(px, py, hx, hy, xp=np):
     """Distance from the robot origin (object frame) to the object's bounding rectangle; 0 inside."""
     dx = xp.maximum(xp.abs(px) - hx, 0.0)

@@ -44,7 +44,7 @@ def goal_range(summary, cfg, override_translation=None, override_rotation=None):
 
 
 def run(data_path, out_dir, profile="full", seed=0, temperature=None, max_translation=None,
-        max_rotation=None, yaw_offset=None, log=None):
+        max_rotation=None, yaw_offset=None, log=None, distance_weights=None):
     t_start = time.time()
     os.makedirs(out_dir, exist_ok=True)
     own_log = None
@@ -52,13 +52,14 @@ def run(data_path, out_dir, profile="full", seed=0, temperature=None, max_transl
         log, own_log = _log_to(os.path.join(out_dir, "train_log.txt"))
     try:
         return _run(data_path, out_dir, profile, seed, temperature, max_translation, max_rotation,
-                    yaw_offset, log, t_start)
+                    yaw_offset, log, t_start, distance_weights)
     finally:
         if own_log:
             own_log.close()
 
 
-def _run(data_path, out_dir, profile, seed, temperature, max_translation, max_rotation, yaw_offset, log, t_start):
+def _run(data_path, out_dir, profile, seed, temperature, max_translation, max_rotation, yaw_offset, log, t_start,
+         distance_weights=None):
     import jax
     import jax.numpy as jnp
     import onnx
@@ -74,10 +75,16 @@ def _run(data_path, out_dir, profile, seed, temperature, max_translation, max_ro
         cfg["mcmc"]["temperature"] = float(temperature)
     if yaw_offset is not None:
         cfg["mcmc"]["yaw_offset"] = yaw_offset
+    if distance_weights is not None:
+        if len(distance_weights) != 3 or not all(w >= 0 for w in distance_weights) or not any(w > 0 for w in distance_weights[:2]):
+            raise ValueError(f"distance_weights needs three non-negative weights (x, y, yaw), x or y positive; got {distance_weights}")
+        cfg["distance_weights"] = [float(w) for w in distance_weights]
     times = {}
     log(f"nudge_train: profile {profile}, seed {seed}, data {data_path}, out {out_dir}")
     t = time.time()
     ds = D.load(data_path)
+    if cfg.get("ignore_round_yaw", True):
+        D.ignore_round_yaw(ds)
     summ = D.summary(ds)
     for note in ds.notes:
         log(f"  note: {note}")
@@ -289,13 +296,21 @@ def main_argv(argv=None):
                     help="largest desired object rotation (rad); default from the data (<= 0.5)")
     ap.add_argument("--mcmc-yaw-offset", default=None,
                     help="MCMC start yaw = atan2(dy,dx) + offset: auto (default), 0, pi/2, pi, -pi/2 or radians")
+    ap.add_argument("--distance-weights", type=float, nargs=3, metavar=("WX", "WY", "WYAW"), default=None,
+                    help="weights sigma of the distance d(x_o', x_o^d) in Eq. (2) (default: the profile's, 1 1 0.01; "
+                         "the paper's are 1 1 0.1, see train/README.md)")
     a = ap.parse_args(argv)
+    w = a.distance_weights
+    if w is not None and (not all(math.isfinite(x) and x >= 0 for x in w) or not (w[0] > 0 or w[1] > 0)):
+        ap.error(f"--distance-weights needs three finite non-negative weights with WX or WY positive, got {w}")
+    if a.temperature is not None and not (math.isfinite(a.temperature) and a.temperature > 0):
+        ap.error(f"--lambda must be a positive number, got {a.temperature}")
     yo = a.mcmc_yaw_offset
     if yo is not None and yo not in ("auto", "0", "pi/2", "pi", "-pi/2"):
         yo = float(yo)
     try:
         run(a.data, a.out, "quick" if a.quick else "full", a.seed, a.temperature, a.max_translation,
-            a.max_rotation, yo)
+            a.max_rotation, yo, distance_weights=a.distance_weights)
     except D.DataError as e:
         print(f"train.py: data error: {e}", file=sys.stderr)
         return 2

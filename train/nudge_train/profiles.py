@@ -14,20 +14,24 @@ NOISE = {  # observation noise while training the forward models (standard devia
 }
 
 COMMON = {
-    "distance_weights": [1.0, 1.0, 0.1],
+    # The paper's weights are (1, 1, 0.1). With MuJoCo's boxes and this gripper they teach the policy
+    # not to push: see train/README.md ("Distance weights") for the measurements behind 0.01.
+    "distance_weights": [1.0, 1.0, 0.01],
     "goal": {"max_translation_cap_m": 0.3, "max_rotation_cap_rad": 0.5},
     "mcmc": {"temperature": 5e-3, "start_distance": 0.25, "proposal_sd_xy": 0.05, "proposal_sd_yaw": 0.5,
              "max_distance": 0.4, "yaw_offset": "auto"},
     "gan_eval_fraction": 0.1,
+    "ignore_round_yaw": True,  # data.ignore_round_yaw: a cylinder's rotation is noise, not a target
 }
 
 FULL = {
-    "forward": {"hidden": [64, 64], "epochs": 40, "batch": 512, "lr": 2e-3, "val_fraction": 0.1,
+    # 3 x 256 instead of the paper's 2 x 64: validation MSE 1.46 -> 1.23 (train/README.md)
+    "forward": {"hidden": [256, 256, 256], "epochs": 40, "batch": 512, "lr": 2e-3, "val_fraction": 0.1,
                 "noise": NOISE},
     "policy": {"hidden": [64, 64], "steps": 6000, "batch": 1024, "lr": 3e-3, "log_every": 100,
                "search_batch": 256, "search_candidates": 32, "search_fraction": 0.6, "search_weight": 0.1},
     "mcmc": {"chains": 16384, "burn_in": 400, "samples_per_chain": 16, "thin": 10},
-    "gan": {"latent": 5, "hidden": 512, "blocks": 2, "d_hidden": 256, "d_layers": 3, "steps": 8000,
+    "gan": {"latent": 5, "hidden": 512, "blocks": 2, "d_hidden": 256, "d_layers": 3, "steps": 4000,
             "batch": 256, "lr_g": 1e-4, "lr_d": 2e-4, "r1_gamma": 0.01, "ema": 0.999, "yaw_unit_weight": 1.0, "log_every": 100},
 }
 
