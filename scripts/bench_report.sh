@@ -8,7 +8,11 @@ cargo build --release --locked --quiet
 generated="$(mktemp)"
 for records in results/*.jsonl; do
     study="$(basename "$records" .jsonl)"
-    ./target/release/nudge bench report "$records" --out-dir "results/report/$study" --budgets 1000,5000 > /dev/null
+    # success columns at 1,000 and 5,000 iterations, and at the budget itself when it is larger
+    budget="$(python3 -c 'import json, sys; print(max(json.loads(l)["max_iterations"] for l in open(sys.argv[1]) if l.strip()))' "$records")"
+    budgets="1000,5000"
+    (( budget > 5000 )) && budgets="$budgets,$budget"
+    ./target/release/nudge bench report "$records" --out-dir "results/report/$study" --budgets "$budgets" > /dev/null
     {
         echo "### Study \`$study\`"
         echo
@@ -19,6 +23,21 @@ for records in results/*.jsonl; do
             echo
             echo "![$(basename "$png" .png)]($png)"
         done
+        echo
+    } >> "$generated"
+done
+# The obstacle-free evaluation of the shipped models (deterministic: seeded, and MuJoCo is).
+for robot in gripper disk; do
+    [[ -f "models/$robot/model.json" ]] || continue
+    {
+        echo "### Obstacle-free evaluation, \`$robot\`"
+        echo
+        echo "\`nudge eval-guidance --robot mjcf/robots/$robot.xml --attempts 60 --seed 1 --picture results/fig2a_$robot.svg\`"
+        echo
+        ./target/release/nudge eval-guidance --robot "mjcf/robots/$robot.xml" --attempts 60 --seed 1 \
+            --picture "results/fig2a_$robot.svg" 2>/dev/null
+        echo
+        echo "![Fig. 2a, $robot](results/fig2a_$robot.svg)"
         echo
     } >> "$generated"
 done

@@ -362,7 +362,7 @@ pub fn summary_markdown(records: &[TrialRecord], budgets: &[u64]) -> String {
         let cols = scene_budgets(budgets, max_it);
         let total: u64 = gs.iter().map(|g| g.n()).sum();
         let _ = writeln!(out, "## Scene `{scene}`\n");
-        let _ = writeln!(out, "{} configurations, {} trials, iteration budget {}.\n", gs.len(), total, max_it);
+        let _ = writeln!(out, "{} configurations, {} trials in all (per configuration: the `trials` column), iteration budget {}.\n", gs.len(), total, max_it);
         let mut header = vec!["configuration".to_string(), "trials".into()];
         header.extend(cols.iter().map(|k| format!("success ≤ {k} it.")));
         header.extend(["median time to solution (s)", "median plan length (actions)", "median physics share", "time cap hit"].map(String::from));
