@@ -157,7 +157,9 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     let s = &result.stats;
     if !args.quiet {
         eprintln!(
-            "{} after {} iterations ({:?}): {} actions ({} before shortcutting), {} propagations, {} nodes, {} slices, {:.2} s (physics {:.0}%); wrote {}",
+            "{} with {} guidance: {} after {} iterations ({:?}): {} actions ({} before shortcutting), {} propagations, {} nodes, {} slices, {:.2} s (physics {:.0}%); wrote {}",
+            plan.algorithm,
+            plan.guidance,
             if result.solved { "solved" } else { "not solved" },
             s.iterations,
             s.stop_reason,
