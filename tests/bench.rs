@@ -9,6 +9,9 @@
 //! reference run (2 configurations x 4 trials) is shared by the tests; benchmark processes run
 //! one at a time, each with at most 2 threads.
 
+mod common;
+
+use common::{repo, Out, TempDir};
 use serde_json::Value;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -23,33 +26,8 @@ const TRIALS: u32 = 4;
 // ---------------------------------------------------------------------------------------------
 // helpers
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
 fn scene() -> String {
     repo().join("scenes/push_one.xml").display().to_string()
-}
-
-/// A fresh folder under Cargo's temp dir for integration tests, removed when dropped.
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new(name: &str) -> TempDir {
-        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("nudge-bench-{name}"));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("create temp dir");
-        TempDir(dir)
-    }
-    fn join(&self, p: &str) -> PathBuf {
-        self.0.join(p)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
 }
 
 /// One benchmark process at a time (the machine has 2 cores); a failed test does not poison it.
@@ -58,23 +36,8 @@ fn one_at_a_time() -> MutexGuard<'static, ()> {
     LOCK.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-struct Out {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-impl std::fmt::Debug for Out {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "exit {}\n--- stdout\n{}\n--- stderr\n{}", self.code, self.stdout, self.stderr)
-    }
-}
-
 fn output(o: std::process::Output, args: &[String]) -> Out {
-    let out = Out { code: o.status.code().unwrap_or(-1), stdout: String::from_utf8_lossy(&o.stdout).into_owned(), stderr: String::from_utf8_lossy(&o.stderr).into_owned() };
-    assert!(!out.stderr.contains("panicked"), "nudge {args:?} panicked: {out:?}");
-    assert!(out.code >= 0, "nudge {args:?} was killed by a signal: {out:?}");
-    out
+    Out::from_output(o, &args)
 }
 
 /// Runs `nudge ARGS` (in the repository, one process at a time).

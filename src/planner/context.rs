@@ -135,6 +135,7 @@ impl<'a> Search<'a> {
         self.stats.propagations = c.propagations;
         self.stats.mj_steps = c.mj_steps;
         self.stats.settle_steps = c.settle_steps;
+        self.stats.guidance_time_s = self.stats.generator_time_s + self.stats.policy_time_s;
         self.stats.collision_queries = c.collision_queries;
         self.stats.nodes = self.tree.nodes.len();
         self.stats.slices = self.tree.slices.len();
@@ -254,9 +255,7 @@ impl<'a> Search<'a> {
         let t = Instant::now();
         let tries = self.params.generator_tries as usize;
         let samples = self.guidance.generator.sample_many(&query, tries, &mut self.rng);
-        let dt = t.elapsed().as_secs_f64();
-        self.stats.generator_time_s += dt;
-        self.stats.guidance_time_s = self.stats.generator_time_s + self.stats.policy_time_s;
+        self.stats.generator_time_s += t.elapsed().as_secs_f64();
         self.stats.generator_queries += 1;
         self.stats.generator_samples += samples.len() as u64;
         let t = Instant::now();
@@ -277,9 +276,7 @@ impl<'a> Search<'a> {
         let query = ObjectQuery { object: *object_pose, desired: *desired, properties: &props };
         let t = Instant::now();
         let c = self.guidance.policy.action(robot, &query, &self.limits);
-        let dt = t.elapsed().as_secs_f64();
-        self.stats.policy_time_s += dt;
-        self.stats.guidance_time_s = self.stats.generator_time_s + self.stats.policy_time_s;
+        self.stats.policy_time_s += t.elapsed().as_secs_f64();
         self.stats.policy_queries += 1;
         Command { ctrl: self.limits.clamp_velocity(c.ctrl), duration: self.limits.clamp_duration(c.duration) }
     }
