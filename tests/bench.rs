@@ -415,7 +415,12 @@ fn an_existing_records_file_needs_resume_and_the_same_settings() {
     let out = nudge(&run_args(&file, 1, 1, &small));
     assert_bad_input(&out, &[&name, "--resume"], "an existing file without --resume");
     // Resuming with another budget, seed or time cap would mix trials of two studies.
-    for (extra, needle) in [(&["--iterations", "3"][..], "--iterations"), (&["--seed", "8"][..], "--seed"), (&["--time-cap", "100"][..], "--time-cap")] {
+    for (extra, needle) in [
+        (&["--iterations", "3"][..], "--iterations"),
+        (&["--seed", "8"][..], "--seed"),
+        (&["--time-cap", "100"][..], "--time-cap"),
+        (&["--rest-velocity", "0.005"][..], "physics '--rest-velocity 0.005'"),
+    ] {
         let mut flags = small.to_vec();
         flags.push("--resume");
         flags.extend(extra);
@@ -423,6 +428,32 @@ fn an_existing_records_file_needs_resume_and_the_same_settings() {
         assert_bad_input(&out, &[&name, needle], &format!("{extra:?}"));
     }
     assert_eq!(std::fs::read_to_string(&file).unwrap(), before, "bad input leaves the records as they were");
+    assert_eq!(records(&file)[0]["physics"], "", "default physics is recorded as empty");
+}
+
+#[test]
+fn the_physics_flags_are_applied_and_recorded() {
+    let t = TempDir::new("physics");
+    let small = ["--configs", "rrt", "--iterations", "3"];
+    let (default, loose) = (t.join("default.jsonl"), t.join("loose.jsonl"));
+    assert_eq!(trials_run(&bench_run(&default, 2, 1, &small)), 2);
+    let mut flags = small.to_vec();
+    flags.extend(["--rest-velocity", "0.02"]);
+    assert_eq!(trials_run(&bench_run(&loose, 2, 1, &flags)), 2);
+    let (a, b) = (records(&default), records(&loose));
+    for r in &b {
+        assert_eq!(r["physics"], "--rest-velocity 0.02");
+    }
+    // A looser rest threshold ends the settling sooner: fewer MuJoCo steps for the same seeds.
+    let steps = |rs: &[Value]| rs.iter().map(|r| r["mj_steps"].as_u64().unwrap()).sum::<u64>();
+    assert!(steps(&b) < steps(&a), "{} vs {}", steps(&b), steps(&a));
+    let summary = report(&[&loose], &t.join("report"));
+    assert!(summary.contains("Physics flags: `--rest-velocity 0.02`."), "{summary}");
+    // Merging the two studies would mix physics: refused.
+    let out = nudge(&strings(&["bench", "merge", &default.display().to_string(), &loose.display().to_string(), "--out", &t.join("m.jsonl").display().to_string()]));
+    assert_bad_input(&out, &["physics"], "merging two physics");
+    let bad = nudge(&run_args(&t.join("bad.jsonl"), 1, 1, &["--rest-velocity", "0"]));
+    assert_bad_input(&bad, &["--rest-velocity"], "a negative rest threshold");
 }
 
 #[test]

@@ -76,7 +76,7 @@ impl RecordFormat {
 }
 
 /// The [`TrialRecord`] field names in declaration order: the CSV header.
-pub const CSV_FIELDS: [&str; 25] = [
+pub const CSV_FIELDS: [&str; 28] = [
     "scene",
     "configuration",
     "algorithm",
@@ -88,6 +88,8 @@ pub const CSV_FIELDS: [&str; 25] = [
     "solved",
     "first_solution_iteration",
     "first_solution_time_s",
+    "first_solution_mj_steps",
+    "first_solution_propagations",
     "iterations",
     "propagations",
     "mj_steps",
@@ -102,7 +104,11 @@ pub const CSV_FIELDS: [&str; 25] = [
     "guidance_time_s",
     "physics_share",
     "exit_reason",
+    "physics",
 ];
+
+/// Columns a CSV file may lack (written before they existed); they read as empty.
+const OPTIONAL_CSV_FIELDS: [&str; 3] = ["first_solution_mj_steps", "first_solution_propagations", "physics"];
 
 /// The snake-case name of an exit reason (as serde writes it).
 pub fn exit_reason_name(e: ExitReason) -> &'static str {
@@ -126,7 +132,7 @@ pub fn parse_exit_reason(s: &str) -> Option<ExitReason> {
 }
 
 /// The record's values in [`CSV_FIELDS`] order, unquoted.
-fn csv_values(r: &TrialRecord) -> [String; 25] {
+fn csv_values(r: &TrialRecord) -> [String; 28] {
     let f = |v: f64| format!("{v}");
     [
         r.scene.clone(),
@@ -140,6 +146,8 @@ fn csv_values(r: &TrialRecord) -> [String; 25] {
         r.solved.to_string(),
         r.first_solution_iteration.map(|v| v.to_string()).unwrap_or_default(),
         r.first_solution_time_s.map(f).unwrap_or_default(),
+        r.first_solution_mj_steps.map(|v| v.to_string()).unwrap_or_default(),
+        r.first_solution_propagations.map(|v| v.to_string()).unwrap_or_default(),
         r.iterations.to_string(),
         r.propagations.to_string(),
         r.mj_steps.to_string(),
@@ -154,6 +162,7 @@ fn csv_values(r: &TrialRecord) -> [String; 25] {
         f(r.guidance_time_s),
         f(r.physics_share),
         exit_reason_name(r.exit_reason).into(),
+        r.physics.clone(),
     ]
 }
 
@@ -300,6 +309,8 @@ fn record_from_row(row: &BTreeMap<&str, &str>) -> Result<TrialRecord, String> {
         solved: parse_field(row, "solved")?,
         first_solution_iteration: parse_optional(row, "first_solution_iteration")?,
         first_solution_time_s: parse_optional(row, "first_solution_time_s")?,
+        first_solution_mj_steps: if row.contains_key("first_solution_mj_steps") { parse_optional(row, "first_solution_mj_steps")? } else { None },
+        first_solution_propagations: if row.contains_key("first_solution_propagations") { parse_optional(row, "first_solution_propagations")? } else { None },
         iterations: parse_field(row, "iterations")?,
         propagations: parse_field(row, "propagations")?,
         mj_steps: parse_field(row, "mj_steps")?,
@@ -315,6 +326,7 @@ fn record_from_row(row: &BTreeMap<&str, &str>) -> Result<TrialRecord, String> {
         physics_share: parse_field(row, "physics_share")?,
         exit_reason: parse_exit_reason(exit)
             .ok_or_else(|| format!("exit_reason = '{exit}': expected solved, iterations, time_limit or interrupted"))?,
+        physics: row.get("physics").map(|v| v.to_string()).unwrap_or_default(),
     })
 }
 
@@ -340,7 +352,7 @@ pub fn parse_csv(text: &str, path: &Path) -> Result<Located, RecordIoError> {
             return Err(err(*hline, format!("column '{h}' appears twice")));
         }
     }
-    if let Some(missing) = CSV_FIELDS.iter().find(|f| !header.iter().any(|h| h == *f)) {
+    if let Some(missing) = CSV_FIELDS.iter().find(|f| !OPTIONAL_CSV_FIELDS.contains(f) && !header.iter().any(|h| h == *f)) {
         return Err(err(*hline, format!("missing column '{missing}'")));
     }
     let mut out = Vec::with_capacity(body.len());
@@ -557,6 +569,8 @@ pub(crate) mod tests {
             solved: true,
             first_solution_iteration: Some(1234 + trial as u64),
             first_solution_time_s: Some(12.345678901234567),
+            first_solution_mj_steps: Some(900_000),
+            first_solution_propagations: Some(4000),
             iterations: 1234 + trial as u64,
             propagations: 5000,
             mj_steps: 1_000_000,
@@ -571,6 +585,7 @@ pub(crate) mod tests {
             guidance_time_s: 0.1 + 0.2,
             physics_share: 0.8,
             exit_reason: ExitReason::Solved,
+            physics: String::new(),
         }
     }
 
@@ -579,6 +594,8 @@ pub(crate) mod tests {
             solved: false,
             first_solution_iteration: None,
             first_solution_time_s: None,
+            first_solution_mj_steps: None,
+            first_solution_propagations: None,
             iterations: 10_000,
             exit_reason: ExitReason::Iterations,
             ..sample(scene, configuration, trial)
@@ -611,17 +628,35 @@ pub(crate) mod tests {
         weird.guidance = "line\nbreak".into();
         weird.physics_share = 1.0 / 3.0;
         weird.time_cap_s = 1e-300;
+        weird.physics = "--rest-velocity 0.005 --solref 0.02,1".into();
         let records = vec![sample("slalom", "slice-rrt:learned", 0), unsolved("slalom", "rrt", 1), weird];
         let text = to_csv(&records);
         let row = text.lines().nth(2).unwrap();
-        assert!(row.contains(",false,,,10000,"), "None not empty: {row}");
-        assert!(row.ends_with(",iterations"));
+        assert!(row.contains(",false,,,,,10000,"), "None not empty: {row}");
+        assert!(row.ends_with(",iterations,"), "{row}");
         let back: Vec<TrialRecord> = parse_csv(&text, Path::new("x.csv")).unwrap().into_iter().map(|(_, r)| r).collect();
         assert_eq!(back, records);
         // CRLF line ends read the same.
         let crlf = text.replace('\n', "\r\n").replace("line\r\nbreak", "line\nbreak");
         let back: Vec<TrialRecord> = parse_csv(&crlf, Path::new("x.csv")).unwrap().into_iter().map(|(_, r)| r).collect();
         assert_eq!(back, records);
+    }
+
+    #[test]
+    fn records_from_before_the_optional_fields_read_as_absent() {
+        let r = TrialRecord { first_solution_mj_steps: None, first_solution_propagations: None, ..sample("s", "rrt", 4) };
+        let kept: Vec<usize> = (0..CSV_FIELDS.len()).filter(|&i| !OPTIONAL_CSV_FIELDS.contains(&CSV_FIELDS[i])).collect();
+        let values = csv_values(&r);
+        let header: Vec<&str> = kept.iter().map(|&i| CSV_FIELDS[i]).collect();
+        let row: Vec<String> = kept.iter().map(|&i| csv_quote(&values[i])).collect();
+        let old_csv = format!("{}\n{}\n", header.join(","), row.join(","));
+        assert!(!old_csv.contains("physics,") && !old_csv.contains("mj_steps,first"), "{old_csv}");
+        assert_eq!(parse_csv(&old_csv, Path::new("old.csv")).unwrap()[0].1, r);
+        let mut json = serde_json::to_value(&r).unwrap();
+        for f in OPTIONAL_CSV_FIELDS {
+            json.as_object_mut().unwrap().remove(f);
+        }
+        assert_eq!(parse_jsonl(&json.to_string(), Path::new("old.jsonl")).unwrap()[0].1, r);
     }
 
     #[test]
@@ -639,7 +674,7 @@ pub(crate) mod tests {
     #[test]
     fn csv_errors_name_file_and_line() {
         let good = to_csv(&[sample("s", "rrt", 0), sample("s", "rrt", 1)]);
-        let bad = good.replace(",solved\n", ",exploded\n");
+        let bad = good.replace(",solved,\n", ",exploded,\n");
         let e = parse_csv(&bad, Path::new("runs.csv")).unwrap_err();
         assert!(matches!(e, RecordIoError::Parse { line: 2, .. }), "{e}");
         assert!(e.to_string().starts_with("runs.csv:2: exit_reason = 'exploded'"), "{e}");
@@ -651,7 +686,7 @@ pub(crate) mod tests {
 
         let short = format!("{}\n\n{}\n", good.lines().next().unwrap(), "a,b,c");
         let e = parse_csv(&short, Path::new("runs.csv")).unwrap_err();
-        assert!(e.to_string().starts_with("runs.csv:3: 3 fields, the header has 25"), "{e}");
+        assert!(e.to_string().starts_with("runs.csv:3: 3 fields, the header has 28"), "{e}");
 
         let e = parse_csv(&good.replacen("nodes", "knots", 1), Path::new("runs.csv")).unwrap_err();
         assert!(e.to_string().contains("runs.csv:1: unknown column 'knots'"), "{e}");

@@ -49,6 +49,12 @@ pub struct TrialRecord {
     pub first_solution_iteration: Option<u64>,
     /// Wall-clock seconds to the first solution (before shortcutting).
     pub first_solution_time_s: Option<f64>,
+    /// MuJoCo steps and propagations up to the first solution (before shortcutting; `mj_steps`
+    /// and `propagations` count the whole trial). Absent in records written before them.
+    #[serde(default)]
+    pub first_solution_mj_steps: Option<u64>,
+    #[serde(default)]
+    pub first_solution_propagations: Option<u64>,
     pub iterations: u64,
     pub propagations: u64,
     pub mj_steps: u64,
@@ -65,4 +71,10 @@ pub struct TrialRecord {
     /// spent in MuJoCo.
     pub physics_share: f64,
     pub exit_reason: ExitReason,
+    /// The physics flags the trial ran with, as on the command line
+    /// ([`crate::physics::describe_physics`], e.g. `--rest-velocity 0.005 --cone elliptic`); empty
+    /// for the scene's own contact model and the default rest detection (and in records
+    /// written before the field existed).
+    #[serde(default)]
+    pub physics: String,
 }

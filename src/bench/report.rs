@@ -210,13 +210,39 @@ impl Group<'_> {
     /// the smallest time by which at least half of the trials had solved; `None` when fewer
     /// than half solved (or there are no trials).
     pub fn censored_median_time(&self) -> Option<f64> {
-        let mut t: Vec<f64> = self.trials.iter().filter_map(|r| r.first_solution_time_s).collect();
+        self.censored_median(Cost::Seconds)
+    }
+
+    /// Whether every solved trial records `cost` at its first solution (records written
+    /// before `first_solution_mj_steps` existed do not).
+    pub fn has_cost(&self, cost: Cost) -> bool {
+        self.trials.iter().filter(|r| r.first_solution_iteration.is_some()).all(|r| cost.to_solution(r).is_some())
+    }
+
+    /// The censored median of `cost` to the first solution: the smallest cost by which at
+    /// least half of the trials had solved; `None` when fewer than half solved, there are no
+    /// trials, or the records lack the cost ([`Group::has_cost`]).
+    pub fn censored_median(&self, cost: Cost) -> Option<f64> {
+        if !self.has_cost(cost) {
+            return None;
+        }
+        let mut t: Vec<f64> = self.trials.iter().filter_map(|r| cost.to_solution(r)).collect();
         t.sort_by(f64::total_cmp);
         let need = self.trials.len().div_ceil(2);
         if need == 0 || t.len() < need {
             return None;
         }
         Some(t[need - 1])
+    }
+
+    /// When fewer than half of the trials solved, a lower bound on the censored median: the
+    /// smallest cost of a whole unsolved run. Until then every unsolved trial was still
+    /// searching, so fewer than half had solved. `None` when the median exists.
+    pub fn censored_median_lower_bound(&self, cost: Cost) -> Option<f64> {
+        if !self.has_cost(cost) || self.censored_median(cost).is_some() {
+            return None;
+        }
+        self.trials.iter().filter(|r| r.first_solution_iteration.is_none()).map(|r| cost.of_unsolved_run(r)).min_by(f64::total_cmp)
     }
 
     /// Median number of actions of the shortcut plans among solved trials.
@@ -248,69 +274,199 @@ impl Group<'_> {
     }
 }
 
-/// The ratio of the censored median times to solution of two configurations on one scene.
+/// What a solution costs, for comparing configurations: wall-clock seconds, or MuJoCo steps
+/// (which machine load cannot touch).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cost {
+    Seconds,
+    MujocoSteps,
+}
+
+impl Cost {
+    /// The cost up to a trial's first solution, if it solved (and the record has it).
+    pub fn to_solution(self, r: &TrialRecord) -> Option<f64> {
+        match self {
+            Cost::Seconds => r.first_solution_time_s,
+            Cost::MujocoSteps => r.first_solution_mj_steps.map(|v| v as f64),
+        }
+    }
+
+    /// The cost of a whole unsolved run (no shortcutting follows a run without a solution).
+    pub fn of_unsolved_run(self, r: &TrialRecord) -> f64 {
+        match self {
+            Cost::Seconds => r.planning_time_s,
+            Cost::MujocoSteps => r.mj_steps as f64,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Cost::Seconds => "time",
+            Cost::MujocoSteps => "MuJoCo steps",
+        }
+    }
+
+    /// `3.20 s` or `1.2 M`.
+    fn show(self, v: f64) -> String {
+        match self {
+            Cost::Seconds => format!("{} s", sig(v, 3)),
+            Cost::MujocoSteps if v >= 1e6 => format!("{} M", sig(v / 1e6, 3)),
+            Cost::MujocoSteps => format!("{} k", sig(v / 1e3, 3)),
+        }
+    }
+}
+
+/// The ratio of the censored median costs to solution of two configurations on one scene.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MedianRatio {
     pub scene: String,
+    pub cost: Cost,
     pub a: String,
     pub b: String,
     pub a_solved: u64,
     pub a_n: u64,
     pub b_solved: u64,
     pub b_n: u64,
-    /// Censored medians ([`Group::censored_median_time`]).
-    pub a_median_s: Option<f64>,
-    pub b_median_s: Option<f64>,
+    /// Censored medians ([`Group::censored_median`]).
+    pub a_median: Option<f64>,
+    pub b_median: Option<f64>,
     /// a / b, when both medians exist (and b's is positive).
     pub ratio: Option<f64>,
+    /// When b solved fewer than half of its trials: its median is at least this
+    /// ([`Group::censored_median_lower_bound`]) ...
+    pub b_median_at_least: Option<f64>,
+    /// ... and so, when a's median exists, a / b is below this.
+    pub ratio_below: Option<f64>,
+    /// Whether both groups' records hold the cost ([`Group::has_cost`]).
+    pub available: bool,
 }
 
 impl fmt::Display for MedianRatio {
     /// `slice-rrt:learned / hybrid-rrt:simple: censored median time to solution 3.20 s / 9.60 s = 0.333`,
     /// or why the ratio is undefined.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (name, show) = (self.cost.name(), |v: f64| self.cost.show(v));
         write!(f, "{} / {}: ", self.a, self.b)?;
-        match (self.a_median_s, self.b_median_s, self.ratio) {
-            (Some(ta), Some(tb), Some(r)) => write!(f, "censored median time to solution {} s / {} s = {}", sig(ta, 3), sig(tb, 3), sig(r, 3)),
+        if !self.available {
+            return write!(f, "the records hold no {name} to solution");
+        }
+        match (self.a_median, self.b_median, self.ratio, self.ratio_below) {
+            (Some(ta), Some(tb), Some(r), _) => write!(f, "censored median {name} to solution {} / {} = {}", show(ta), show(tb), sig(r, 3)),
+            (Some(ta), None, _, Some(below)) => write!(
+                f,
+                "censored median {name} to solution {} / more than {} = below {} ({} solved {} of {}; its median is beyond its shortest unsolved run)",
+                show(ta),
+                show(self.b_median_at_least.unwrap_or(0.0)),
+                sig(below, 3),
+                self.b,
+                self.b_solved,
+                self.b_n
+            ),
             _ => {
                 let mut why = Vec::new();
-                for (name, s, n, m) in [(&self.a, self.a_solved, self.a_n, self.a_median_s), (&self.b, self.b_solved, self.b_n, self.b_median_s)] {
+                for (who, s, n, m) in [(&self.a, self.a_solved, self.a_n, self.a_median), (&self.b, self.b_solved, self.b_n, self.b_median)] {
                     if m.is_none() {
-                        why.push(format!("{name} solved {s} of {n}"));
+                        why.push(format!("{who} solved {s} of {n}"));
                     }
                 }
                 if why.is_empty() {
-                    why.push(format!("{}'s median time is 0", self.b));
+                    why.push(format!("{}'s median is 0", self.b));
                 }
-                write!(f, "ratio of median times undefined ({}; a median needs at least half of the trials solved)", why.join(", "))
+                write!(f, "ratio of median {name} undefined ({}; a median needs at least half of the trials solved)", why.join(", "))
             }
         }
     }
 }
 
-/// The ratio of median time to solution of configuration `a` to `b` on `scene`, unsolved trials
-/// censored (see [`Group::censored_median_time`]); `None` when either has no records there.
+/// The ratio of the median time to solution of configuration `a` to `b` on `scene`, unsolved
+/// trials censored (see [`Group::censored_median`]); `None` when either has no records there.
 pub fn median_time_ratio(records: &[TrialRecord], scene: &str, a: &str, b: &str) -> Option<MedianRatio> {
+    median_ratio(records, scene, a, b, Cost::Seconds)
+}
+
+/// As [`median_time_ratio`], for any [`Cost`].
+pub fn median_ratio(records: &[TrialRecord], scene: &str, a: &str, b: &str, cost: Cost) -> Option<MedianRatio> {
     let gs = scene_groups(records, scene);
     let ga = gs.iter().find(|g| g.configuration == a)?;
     let gb = gs.iter().find(|g| g.configuration == b)?;
-    let (ma, mb) = (ga.censored_median_time(), gb.censored_median_time());
-    let ratio = match (ma, mb) {
+    let (ma, mb) = (ga.censored_median(cost), gb.censored_median(cost));
+    let over = |x: Option<f64>, y: Option<f64>| match (x, y) {
         (Some(x), Some(y)) if y > 0.0 => Some(x / y),
         _ => None,
     };
+    let b_median_at_least = gb.censored_median_lower_bound(cost);
     Some(MedianRatio {
         scene: scene.into(),
+        cost,
         a: a.into(),
         b: b.into(),
         a_solved: ga.solved(),
         a_n: ga.n(),
         b_solved: gb.solved(),
         b_n: gb.n(),
-        a_median_s: ma,
-        b_median_s: mb,
-        ratio,
+        a_median: ma,
+        b_median: mb,
+        ratio: over(ma, mb),
+        b_median_at_least,
+        ratio_below: over(ma, b_median_at_least),
+        available: ga.has_cost(cost) && gb.has_cost(cost),
     })
+}
+
+/// A headline cell: `0.29 (3.4x less)`, `2.51 (2.5x more)`, `< 0.31 (> 3.2x less)` when only
+/// a bound is known, `—` otherwise.
+fn ratio_cell(r: &MedianRatio) -> String {
+    match (r.ratio, r.ratio_below) {
+        _ if !r.available => "n/a".into(),
+        (Some(x), _) if x < 1.0 => format!("{} ({:.1}x less)", sig(x, 2), 1.0 / x),
+        (Some(x), _) => format!("{} ({:.1}x more)", sig(x, 3), x),
+        (None, Some(x)) if x < 1.0 => format!("< {} (> {:.1}x less)", sig(x, 2), 1.0 / x),
+        (None, Some(x)) => format!("< {}", sig(x, 3)),
+        (None, None) if r.a_median.is_none() => format!("— ({} solved {} of {})", r.a, r.a_solved, r.a_n),
+        (None, None) => "—".into(),
+    }
+}
+
+/// The study's headline: per scene, the censored median time to solution of the first
+/// configuration (in [`CONFIGURATION_ORDER`]) over that of every other one, and the same for
+/// MuJoCo steps, as two tables. Empty when the records hold fewer than two configurations.
+pub fn headline_markdown(records: &[TrialRecord]) -> String {
+    let all = groups(records);
+    let mut configurations: Vec<&str> = all.iter().map(|g| g.configuration.as_str()).collect();
+    configurations.sort_by_key(|c| configuration_rank(c));
+    configurations.dedup();
+    let Some((&first, others)) = configurations.split_first() else { return String::new() };
+    if others.is_empty() {
+        return String::new();
+    }
+    let mut out = String::new();
+    let _ = writeln!(out, "## Headline: `{first}` against each configuration\n");
+    let _ = writeln!(
+        out,
+        "The censored median cost to a first solution of `{first}` over that of each configuration, per scene: below 1, `{first}` needs less. \
+         `< r` when the other configuration solved fewer than half of its trials, so that its median is only known to lie beyond its cheapest unsolved run; \
+         `n/a` where the records hold no step counts to the first solution (written before they were recorded).\n"
+    );
+    for cost in [Cost::Seconds, Cost::MujocoSteps] {
+        let what = match cost {
+            Cost::Seconds => "Wall-clock time to solution",
+            Cost::MujocoSteps => "MuJoCo steps to solution (machine load cannot touch these)",
+        };
+        let _ = writeln!(out, "{what}:\n");
+        let mut header = vec!["scene".to_string()];
+        header.extend(others.iter().map(|c| format!("vs `{c}`")));
+        let _ = writeln!(out, "| {} |", header.join(" | "));
+        let _ = writeln!(out, "| :-- |{}", " --: |".repeat(others.len()));
+        for scene in scenes(records) {
+            let mut row = vec![format!("`{scene}`")];
+            for &other in others {
+                row.push(median_ratio(records, &scene, first, other, cost).map(|r| ratio_cell(&r)).unwrap_or_else(|| "—".into()));
+            }
+            let _ = writeln!(out, "| {} |", row.join(" | "));
+        }
+        out.push('\n');
+    }
+    out
 }
 
 /// `v` with `digits` significant digits, without an exponent for everyday magnitudes.
@@ -356,6 +512,9 @@ pub fn summary_markdown(records: &[TrialRecord], budgets: &[u64]) -> String {
     if all.is_empty() {
         return "No benchmark records.\n".into();
     }
+    if scenes(records).len() > 1 {
+        out.push_str(&headline_markdown(records));
+    }
     for scene in scenes(records) {
         let gs: Vec<&Group> = all.iter().filter(|g| g.scene == scene).collect();
         let max_it = gs.iter().map(|g| g.max_iterations()).max().unwrap_or(0);
@@ -363,6 +522,13 @@ pub fn summary_markdown(records: &[TrialRecord], budgets: &[u64]) -> String {
         let total: u64 = gs.iter().map(|g| g.n()).sum();
         let _ = writeln!(out, "## Scene `{scene}`\n");
         let _ = writeln!(out, "{} configurations, {} trials in all (per configuration: the `trials` column), iteration budget {}.\n", gs.len(), total, max_it);
+        let mut physics: Vec<&str> = records.iter().filter(|r| r.scene == scene && !r.physics.is_empty()).map(|r| r.physics.as_str()).collect();
+        physics.sort_unstable();
+        physics.dedup();
+        if !physics.is_empty() {
+            let list: Vec<String> = physics.iter().map(|p| format!("`{p}`")).collect();
+            let _ = writeln!(out, "Physics flags: {}.\n", list.join(", "));
+        }
         let mut header = vec!["configuration".to_string(), "trials".into()];
         header.extend(cols.iter().map(|k| format!("success ≤ {k} it.")));
         header.extend(["median time to solution (s)", "median plan length (actions)", "median physics share", "time cap hit"].map(String::from));
@@ -415,6 +581,9 @@ pub(crate) mod tests {
         r.solved = iteration.is_some();
         r.exit_reason = if r.solved { ExitReason::Solved } else { ExitReason::Iterations };
         r.iterations = iteration.unwrap_or(10_000);
+        r.planning_time_s = r.iterations as f64 / 1000.0;
+        r.first_solution_mj_steps = iteration.map(|i| i * 100);
+        r.mj_steps = r.iterations * 100;
         r.plan_actions = 5 + trial as u64;
         r.physics_share = 0.5 + 0.1 * (trial % 5) as f64;
         r
@@ -491,11 +660,19 @@ pub(crate) mod tests {
         rs.extend(set("s", "hybrid-rrt:simple", &[Some(4000), Some(8000), None]));
         rs.extend(set("s", "rrt", &[Some(4000), None, None]));
         let r = median_time_ratio(&rs, "s", "slice-rrt:learned", "hybrid-rrt:simple").unwrap();
-        assert_eq!((r.a_median_s, r.b_median_s), (Some(2.0), Some(8.0)));
+        assert_eq!((r.a_median, r.b_median), (Some(2.0), Some(8.0)));
         assert_eq!(r.ratio, Some(0.25));
         assert_eq!(r.to_string(), "slice-rrt:learned / hybrid-rrt:simple: censored median time to solution 2.00 s / 8.00 s = 0.250");
         let r = median_time_ratio(&rs, "s", "slice-rrt:learned", "rrt").unwrap();
         assert_eq!(r.ratio, None);
+        // rrt's two unsolved trials ran 10 s each (10,000 iterations at 1 ms): its median is beyond.
+        assert_eq!((r.b_median_at_least, r.ratio_below), (Some(10.0), Some(0.2)));
+        assert_eq!(
+            r.to_string(),
+            "slice-rrt:learned / rrt: censored median time to solution 2.00 s / more than 10.0 s = below 0.200 (rrt solved 1 of 3; its median is beyond its shortest unsolved run)"
+        );
+        let r = median_time_ratio(&rs, "s", "rrt", "slice-rrt:learned").unwrap();
+        assert_eq!((r.ratio, r.ratio_below), (None, None));
         assert!(r.to_string().contains("undefined (rrt solved 1 of 3;"), "{r}");
         assert!(median_time_ratio(&rs, "s", "slice-rrt:learned", "nope").is_none());
         assert!(median_time_ratio(&rs, "other", "slice-rrt:learned", "rrt").is_none());
@@ -525,6 +702,58 @@ pub(crate) mod tests {
         assert!(learned.is_some() && rrt.is_some() && learned < rrt, "{md}");
         assert!(s.contains("- slice-rrt:learned / rrt: censored median time to solution 0.800 s / 6.00 s = 0.133"), "{md}");
         assert_eq!(summary_markdown(&[], &[1000]), "No benchmark records.\n");
+        assert!(!md.contains("Physics flags"));
+        let mut slow = rs.clone();
+        slow[0].physics = "--rest-velocity 0.005".into();
+        assert!(summary_markdown(&slow, &[1000]).contains("Physics flags: `--rest-velocity 0.005`.\n"));
+    }
+
+    #[test]
+    fn the_lower_bound_is_the_shortest_unsolved_run() {
+        let mut rs = set("s", "rrt", &[Some(1000), None, None]);
+        rs[1].planning_time_s = 7.5;
+        rs[2].exit_reason = ExitReason::TimeLimit;
+        rs[2].planning_time_s = 120.0;
+        assert_eq!(groups(&rs)[0].censored_median_lower_bound(Cost::Seconds), Some(7.5));
+        let solved = set("s", "rrt", &[Some(1000), Some(2000), None]);
+        assert_eq!(groups(&solved)[0].censored_median_lower_bound(Cost::Seconds), None);
+    }
+
+    #[test]
+    fn headline_table_over_scenes() {
+        let mut rs = set("slalom", "slice-rrt:learned", &[Some(1000), Some(2000), Some(3000)]);
+        rs.extend(set("slalom", "hybrid-rrt:simple", &[Some(4000), Some(8000), None]));
+        rs.extend(set("slalom", "slice-rrt:simple", &[Some(1000), Some(1000), Some(1000)]));
+        rs.extend(set("dual", "slice-rrt:learned", &[Some(1000), Some(2000), None]));
+        rs.extend(set("dual", "hybrid-rrt:simple", &[None, None, Some(500)]));
+        rs.extend(set("dual", "slice-rrt:simple", &[None, None, None]));
+        let h = headline_markdown(&rs);
+        assert!(h.starts_with("## Headline: `slice-rrt:learned` against each configuration\n"), "{h}");
+        assert!(h.contains("| scene | vs `slice-rrt:simple` | vs `hybrid-rrt:simple` |\n| :-- | --: | --: |\n"), "{h}");
+        // dual: simple never solved (bound 10 s), hybrid solved 1 of 3 (bound 10 s); median 2 s.
+        // Steps are 100 per iteration and seconds 1 ms: both tables have the same rows.
+        let time_table = h.find("Wall-clock time to solution:").unwrap();
+        let steps_table = h.find("MuJoCo steps to solution").unwrap();
+        for part in [&h[time_table..steps_table], &h[steps_table..]] {
+            assert!(part.contains("| `dual` | < 0.20 (> 5.0x less) | < 0.20 (> 5.0x less) |"), "{h}");
+            assert!(part.contains("| `slalom` | 2.00 (2.0x more) | 0.25 (4.0x less) |"), "{h}");
+        }
+        // Records without step counts at the first solution: n/a in the steps table only.
+        let mut old = rs.clone();
+        for r in &mut old {
+            r.first_solution_mj_steps = None;
+        }
+        let h = headline_markdown(&old);
+        let (time_table, steps_table) = (h.find("Wall-clock time to solution:").unwrap(), h.find("MuJoCo steps to solution").unwrap());
+        assert!(!h[time_table..steps_table].contains("n/a") && h[steps_table..].contains("| `slalom` | n/a | n/a |"), "{h}");
+        let r = median_ratio(&old, "slalom", "slice-rrt:learned", "hybrid-rrt:simple", Cost::MujocoSteps).unwrap();
+        assert_eq!(r.to_string(), "slice-rrt:learned / hybrid-rrt:simple: the records hold no MuJoCo steps to solution");
+        let r = median_ratio(&rs, "slalom", "slice-rrt:learned", "hybrid-rrt:simple", Cost::MujocoSteps).unwrap();
+        assert_eq!(r.to_string(), "slice-rrt:learned / hybrid-rrt:simple: censored median MuJoCo steps to solution 200 k / 800 k = 0.250");
+        assert!(summary_markdown(&rs, &[1000]).starts_with("## Headline"));
+        // One configuration, or one scene: no headline.
+        assert_eq!(headline_markdown(&set("s", "rrt", &[Some(1)])), "");
+        assert!(summary_markdown(&set("s", "rrt", &[Some(1)]), &[1000]).starts_with("## Scene"));
     }
 
     #[test]

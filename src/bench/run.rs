@@ -22,6 +22,8 @@ pub struct BenchPlan<'a> {
     pub trials: u32,
     pub params: PlannerParams,
     pub settings: PropagationSettings,
+    /// [`crate::physics::describe_physics`] of the scenes' overrides and `settings`, for the records.
+    pub physics: String,
     pub base_seed: u64,
     pub threads: usize,
     /// Run only trials whose global index i satisfies i % count == index.
@@ -138,6 +140,8 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
         solved: r.solved,
         first_solution_iteration: s.first_solution_iteration,
         first_solution_time_s: s.first_solution_time_s,
+        first_solution_mj_steps: s.first_solution_mj_steps,
+        first_solution_propagations: s.first_solution_propagations,
         iterations: s.iterations,
         propagations: s.propagations,
         mj_steps: s.mj_steps,
@@ -159,6 +163,7 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
             StopReason::TimeLimit => ExitReason::TimeLimit,
             StopReason::Interrupted => ExitReason::Interrupted,
         },
+        physics: plan.physics.clone(),
     })
 }
 
@@ -186,6 +191,7 @@ mod tests {
             trials,
             params: PlannerParams { iterations, time_limit_s: 0.0, ..PlannerParams::default() },
             settings: PropagationSettings::default(),
+            physics: String::new(),
             base_seed: 1,
             threads,
             shard: (0, 1),

@@ -1,10 +1,9 @@
-use super::Outcome;
+use super::{Outcome, PhysicsArgs};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use nudge::bench::io::RecordFormat;
 use nudge::bench::record::{ExitReason, TrialRecord};
 use nudge::bench::run::{self as bench_run, BenchPlan};
-use nudge::physics::PhysicsOverrides;
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -86,6 +85,9 @@ pub struct RunArgs {
     pub models: Option<PathBuf>,
     #[arg(long, short)]
     pub quiet: bool,
+    /// The physics every trial runs with (recorded in each record's `physics`).
+    #[command(flatten)]
+    pub physics: PhysicsArgs,
 }
 
 pub fn run(args: BenchArgs) -> Result<Outcome, nudge::Error> {
@@ -137,6 +139,10 @@ fn read_done(path: &Path, plan: &BenchPlan) -> Result<HashSet<(String, String, u
             if r.seed != bench_run::trial_seed(plan.base_seed, &r.scene, &r.configuration, r.trial) {
                 return Err(other(format!("another base seed than --seed {}", plan.base_seed)));
             }
+            if r.physics != plan.physics {
+                let name = |p: &str| if p.is_empty() { "the default physics".to_string() } else { format!("physics '{p}'") };
+                return Err(other(format!("{}, not {}", name(&r.physics), name(&plan.physics))));
+            }
         }
         if r.exit_reason != ExitReason::Interrupted {
             done.insert((r.scene, r.configuration, r.trial));
@@ -151,13 +157,15 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         return Err(usage("--trials must be at least 1"));
     }
     let params = super::plan::planner_params(None, &[], Some(args.iterations), Some(args.time_cap))?;
+    let overrides = args.physics.overrides()?;
+    let settings = args.physics.settings()?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?.unwrap_or((0, 1));
     if !matches!(RecordFormat::of(&args.records), Ok(RecordFormat::JsonLines)) {
         return Err(usage(format!("--records {}: the records file must be JSON lines (.jsonl)", args.records.display())));
     }
     let mut scenes = Vec::new();
     for path in &args.scenes {
-        let loaded = nudge::open_scene(path, &PhysicsOverrides::default())?;
+        let loaded = nudge::open_scene(path, &overrides)?;
         if loaded.scene.targets().next().is_none() {
             return Err(usage(format!("{}: no object has a goal, so there is nothing to plan", path.display())));
         }
@@ -187,7 +195,8 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         configurations,
         trials: args.trials,
         params,
-        settings: Default::default(),
+        settings,
+        physics: nudge::physics::describe_physics(&overrides, &settings),
         base_seed: args.seed,
         threads,
         shard,

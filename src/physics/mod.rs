@@ -103,3 +103,58 @@ impl Default for PropagationSettings {
         PropagationSettings { rest_velocity: 1e-3, t_max: 8.0 }
     }
 }
+
+/// The physics a run used that differs from the scene's own and the default rest detection,
+/// as the command-line flags that select it, in a fixed order (`--rest-velocity 0.005 --cone
+/// elliptic`); empty when nothing differs. Benchmark records carry it, so that studies of
+/// different physics are never mixed, and a reader can rerun a trial.
+pub fn describe_physics(overrides: &PhysicsOverrides, settings: &PropagationSettings) -> String {
+    let mut flags: Vec<String> = Vec::new();
+    let defaults = PropagationSettings::default();
+    if settings.rest_velocity != defaults.rest_velocity {
+        flags.push(format!("--rest-velocity {}", settings.rest_velocity));
+    }
+    if settings.t_max != defaults.t_max {
+        flags.push(format!("--t-max {}", settings.t_max));
+    }
+    let o = overrides;
+    let numbers = |v: &[f64]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+    let optional: [(&str, Option<String>); 10] = [
+        ("cone", o.cone.clone()),
+        ("impratio", o.impratio.map(|v| v.to_string())),
+        ("noslip-iterations", o.noslip_iterations.map(|v| v.to_string())),
+        ("timestep", o.timestep.map(|v| v.to_string())),
+        ("integrator", o.integrator.clone()),
+        ("condim", o.condim.map(|v| v.to_string())),
+        ("torsional-friction", o.torsional_friction.map(|v| v.to_string())),
+        ("rolling-friction", o.rolling_friction.map(|v| v.to_string())),
+        ("solref", o.solref.map(|v| numbers(&v))),
+        ("solimp", o.solimp.map(|v| numbers(&v))),
+    ];
+    for (flag, value) in optional {
+        if let Some(v) = value {
+            flags.push(format!("--{flag} {v}"));
+        }
+    }
+    for (name, mu) in &o.object_friction {
+        flags.push(format!("--object-friction {name}={mu}"));
+    }
+    flags.join(" ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn physics_is_described_by_the_flags_that_differ() {
+        let defaults = PropagationSettings::default();
+        assert_eq!(describe_physics(&PhysicsOverrides::default(), &defaults), "");
+        let mut o = PhysicsOverrides { cone: Some("elliptic".into()), solref: Some([0.02, 1.0]), ..Default::default() };
+        o.object_friction.insert("box".into(), 0.25);
+        o.object_friction.insert("a".into(), 1.0);
+        let settings = PropagationSettings { rest_velocity: 0.005, ..defaults };
+        assert_eq!(describe_physics(&o, &settings), "--rest-velocity 0.005 --cone elliptic --solref 0.02,1 --object-friction a=1 --object-friction box=0.25");
+        assert_eq!(describe_physics(&PhysicsOverrides::default(), &PropagationSettings { t_max: 4.0, ..defaults }), "--t-max 4");
+    }
+}

@@ -119,6 +119,8 @@ impl<'a> Search<'a> {
         if self.solution.is_some() && self.stats.first_solution_iteration.is_none() {
             self.stats.first_solution_iteration = Some(iteration + 1);
             self.stats.first_solution_time_s = Some(self.started.elapsed().as_secs_f64());
+            self.stats.first_solution_mj_steps = Some(self.sim.counters.mj_steps);
+            self.stats.first_solution_propagations = Some(self.sim.counters.propagations);
         }
     }
 

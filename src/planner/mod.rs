@@ -23,6 +23,10 @@ pub struct Stats {
     pub iterations: u64,
     pub first_solution_iteration: Option<u64>,
     pub first_solution_time_s: Option<f64>,
+    /// MuJoCo steps and propagations up to the first solution (before shortcutting): the
+    /// cost of a solution in counts that machine load cannot touch.
+    pub first_solution_mj_steps: Option<u64>,
+    pub first_solution_propagations: Option<u64>,
     pub propagations: u64,
     pub invalid_propagations: u64,
     pub mj_steps: u64,
