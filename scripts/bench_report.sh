@@ -26,6 +26,17 @@ for records in results/*.jsonl; do
         echo
     } >> "$generated"
 done
+# The propagation settings side by side (scripts/bench_settings.sh ran them).
+if [[ -f results/settings/default.jsonl ]]; then
+    {
+        echo "### Propagation settings side by side"
+        echo
+        echo "Records: \`results/settings/\`, from \`scripts/bench_settings.sh\`."
+        echo
+        python3 scripts/settings_summary.py
+        echo
+    } >> "$generated"
+fi
 # The obstacle-free evaluation of the shipped models (deterministic: seeded, and MuJoCo is).
 for robot in gripper disk; do
     [[ -f "models/$robot/model.json" ]] || continue
