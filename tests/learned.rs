@@ -1,18 +1,16 @@
 //! Learned guidance through ONNX Runtime, with the tiny model in tests/fixtures/model_tiny
 //! (trained by `train/train.py --quick` on `nudge datagen` data for the gripper).
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::TempDir;
+use std::path::Path;
 use std::process::Command;
 
 fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_nudge")
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("nudge-learned-test-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn copy_model(to: &Path) {
     std::fs::create_dir_all(to).unwrap();
@@ -34,7 +32,7 @@ fn plan_with(models: &Path, out: &Path, extra: &[&str]) -> std::process::Output 
 
 #[test]
 fn learned_guidance_solves_push_one_and_replays() {
-    let dir = temp_dir("solve");
+    let dir = TempDir::new("learned-solve");
     for seed in ["1", "2"] {
         let out = dir.join(format!("p{seed}.json"));
         let o = plan_with(Path::new("tests/fixtures/model_tiny"), &out, &["--seed", seed]);
@@ -56,7 +54,7 @@ fn learned_guidance_solves_push_one_and_replays() {
 
 #[test]
 fn learned_plans_are_deterministic() {
-    let dir = temp_dir("det");
+    let dir = TempDir::new("learned-det");
     let (a, b) = (dir.join("a.json"), dir.join("b.json"));
     assert_eq!(plan_with(Path::new("tests/fixtures/model_tiny"), &a, &["--seed", "4"]).status.code(), Some(0));
     assert_eq!(plan_with(Path::new("tests/fixtures/model_tiny"), &b, &["--seed", "4"]).status.code(), Some(0));
@@ -76,12 +74,12 @@ fn assert_refused(models: &Path, needle: &str) {
 
 #[test]
 fn a_missing_model_folder_is_bad_input() {
-    assert_refused(&temp_dir("missing").join("nothing-here"), "no trained model here");
+    assert_refused(&TempDir::new("learned-missing").join("nothing-here"), "no trained model here");
 }
 
 #[test]
 fn a_model_for_another_robot_is_refused() {
-    let d = temp_dir("robot");
+    let d = TempDir::new("learned-robot");
     copy_model(&d);
     let path = d.join("model.json");
     let text = std::fs::read_to_string(&path).unwrap();
@@ -94,7 +92,7 @@ fn a_model_for_another_robot_is_refused() {
 
 #[test]
 fn wrong_tensor_shapes_are_refused() {
-    let d = temp_dir("shape");
+    let d = TempDir::new("learned-shape");
     copy_model(&d);
     let path = d.join("model.json");
     let mut json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
@@ -105,7 +103,7 @@ fn wrong_tensor_shapes_are_refused() {
 
 #[test]
 fn an_unreadable_network_file_is_refused() {
-    let d = temp_dir("corrupt");
+    let d = TempDir::new("learned-corrupt");
     copy_model(&d);
     std::fs::write(d.join("policy.onnx"), b"not an onnx graph").unwrap();
     assert_refused(&d, "policy.onnx");
@@ -113,7 +111,7 @@ fn an_unreadable_network_file_is_refused() {
 
 #[test]
 fn a_broken_model_json_is_refused() {
-    let d = temp_dir("json");
+    let d = TempDir::new("learned-json");
     copy_model(&d);
     std::fs::write(d.join("model.json"), b"{ not json").unwrap();
     assert_refused(&d, "model.json: not JSON");
@@ -122,15 +120,15 @@ fn a_broken_model_json_is_refused() {
 #[test]
 fn learned_guidance_is_the_default_when_models_hold_the_robots_model() {
     // models/gripper/ ships with the repository and matches the gripper of push_one.
-    let dir = temp_dir("default");
+    let dir = TempDir::new("learned-default");
     let out = dir.join("d.json");
     let o = Command::new(bin()).args(["plan", "scenes/push_one.xml", "--quiet", "--iterations", "1500", "--time-limit", "0", "--out"]).arg(&out).output().unwrap();
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     let p: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(p["guidance"], "learned");
     // And an empty models folder falls back to simple.
-    let empty = temp_dir("empty-models");
-    let o = Command::new(bin()).env("NUDGE_MODELS", &empty).args(["plan", "scenes/push_one.xml", "--quiet", "--iterations", "1500", "--time-limit", "0", "--out"]).arg(&out).output().unwrap();
+    let empty = TempDir::new("learned-empty-models");
+    let o = Command::new(bin()).env("NUDGE_MODELS", empty.path()).args(["plan", "scenes/push_one.xml", "--quiet", "--iterations", "1500", "--time-limit", "0", "--out"]).arg(&out).output().unwrap();
     assert_eq!(o.status.code(), Some(0));
     let p: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(p["guidance"], "simple");
@@ -142,7 +140,7 @@ fn bench_guidance(args: &[&str]) -> std::process::Output {
 
 #[test]
 fn bench_guidance_refuses_a_bad_models_folder_and_another_robot_in_one_line() {
-    let missing = temp_dir("bench-missing").join("nothing-here");
+    let missing = TempDir::new("learned-bench-missing").join("nothing-here");
     let cases = [
         (vec!["--robot", "mjcf/robots/gripper.xml", "--models", missing.to_str().unwrap()], "no trained model here"),
         (vec!["--robot", "mjcf/robots/disk.xml", "--models", "tests/fixtures/model_tiny"], "trained for another robot"),

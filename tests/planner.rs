@@ -1,18 +1,16 @@
 //! Whole plans: every algorithm solves push_one, plans replay exactly, runs are deterministic,
 //! shortcutting never makes a plan invalid or longer, and `nudge plan` exit codes.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::TempDir;
+use std::path::Path;
 use std::process::Command;
 
 fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_nudge")
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("nudge-planner-test-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn plan(scene: &str, algorithm: &str, seed: u64, out: &Path, extra: &[&str]) -> std::process::Output {
     Command::new(bin())
@@ -35,7 +33,7 @@ fn without_wall_clock(mut v: serde_json::Value) -> serde_json::Value {
 
 #[test]
 fn every_algorithm_solves_push_one_and_its_plan_replays_exactly() {
-    let dir = temp_dir("solve");
+    let dir = TempDir::new("planner-solve");
     for algorithm in ["slice-rrt", "hybrid-rrt", "rrt"] {
         for seed in [1, 2] {
             let out = dir.join(format!("{algorithm}-{seed}.json"));
@@ -53,7 +51,7 @@ fn every_algorithm_solves_push_one_and_its_plan_replays_exactly() {
 
 #[test]
 fn same_seed_gives_the_same_plan() {
-    let dir = temp_dir("determinism");
+    let dir = TempDir::new("planner-determinism");
     for algorithm in ["slice-rrt", "hybrid-rrt"] {
         let (a, b) = (dir.join(format!("{algorithm}-a.json")), dir.join(format!("{algorithm}-b.json")));
         assert_eq!(plan("scenes/push_one.xml", algorithm, 7, &a, &["--iterations", "1500"]).status.code(), Some(0));
@@ -68,7 +66,7 @@ fn same_seed_gives_the_same_plan() {
 
 #[test]
 fn shortcutting_never_makes_a_plan_invalid_or_longer() {
-    let dir = temp_dir("shortcut");
+    let dir = TempDir::new("planner-shortcut");
     for seed in 1..=4 {
         let out = dir.join(format!("s{seed}.json"));
         let o = plan("scenes/push_one.xml", "slice-rrt", seed, &out, &["--iterations", "1500", "--param", "shortcut_attempts=200"]);
@@ -85,7 +83,7 @@ fn shortcutting_never_makes_a_plan_invalid_or_longer() {
 
 #[test]
 fn unsolved_within_budget_exits_1_and_still_writes_the_plan() {
-    let dir = temp_dir("unsolved");
+    let dir = TempDir::new("planner-unsolved");
     let out = dir.join("u.json");
     let o = plan("scenes/two_boxes_wall.xml", "rrt", 1, &out, &["--iterations", "2"]);
     assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
@@ -100,7 +98,7 @@ fn unsolved_within_budget_exits_1_and_still_writes_the_plan() {
 
 #[test]
 fn bad_planning_input_exits_2_with_its_own_message() {
-    let dir = temp_dir("bad");
+    let dir = TempDir::new("planner-bad");
     let cases: &[(&[&str], &str)] = &[
         (&["tests/fixtures/plan_no_targets.xml"], "no object has a goal"),
         (&["tests/fixtures/plan_start_in_wall.xml"], "touching static obstacle 'wall'"),
@@ -125,7 +123,7 @@ fn bad_planning_input_exits_2_with_its_own_message() {
 
 #[test]
 fn config_file_sets_parameters() {
-    let dir = temp_dir("config");
+    let dir = TempDir::new("planner-config");
     let cfg = dir.join("p.toml");
     std::fs::write(&cfg, "iterations = 3\ngoal_bias = 0.5\n").unwrap();
     let out = dir.join("c.json");

@@ -111,7 +111,7 @@ fn if_solved(r: &TrialRecord, v: impl FnOnce() -> String) -> String {
 type Extract = fn(&TrialRecord) -> String;
 
 /// The run properties written for every trial: name, type, value.
-pub const RUN_PROPERTIES: [(&str, PropertyType, Extract); 17] = [
+pub const RUN_PROPERTIES: [(&str, PropertyType, Extract); 18] = [
     ("solved", PropertyType::Boolean, |r| boolean(solved(r))),
     ("time", PropertyType::Real, |r| real(r.first_solution_time_s.unwrap_or(r.planning_time_s))),
     ("iterations", PropertyType::Integer, |r| r.iterations.to_string()),
@@ -123,6 +123,7 @@ pub const RUN_PROPERTIES: [(&str, PropertyType, Extract); 17] = [
     ("status", PropertyType::Enum, |r| STATUS_VALUES.iter().position(|(e, _)| *e == r.exit_reason).expect("every exit reason").to_string()),
     ("trial", PropertyType::Integer, |r| r.trial.to_string()),
     ("first solution iteration", PropertyType::Integer, |r| r.first_solution_iteration.map(|i| i.to_string()).unwrap_or_default()),
+    ("first solution mj_steps", PropertyType::Integer, |r| r.first_solution_mj_steps.map(|i| i.to_string()).unwrap_or_default()),
     ("solution length before shortcut", PropertyType::Integer, |r| if_solved(r, || r.plan_actions_before_shortcut.to_string())),
     ("solution duration", PropertyType::Real, |r| if_solved(r, || real(r.plan_duration))),
     ("slices", PropertyType::Integer, |r| r.slices.to_string()),
@@ -540,12 +541,12 @@ mod tests {
             ]
         );
         assert_eq!(lines[end + 10], "4 common properties");
-        assert_eq!(lines[end + 15], "17 properties for each run");
+        assert_eq!(lines[end + 15], "18 properties for each run");
         assert_eq!(lines[end + 16], "solved BOOLEAN");
         assert_eq!(lines[end + 21], "graph states INTEGER");
         assert_eq!(lines[end + 24], "status ENUM");
-        assert_eq!(lines[end + 33], "3 runs");
-        assert!(lines[end + 34].starts_with("1; 0.3; 300; ") && lines[end + 34].ends_with("; "), "{}", lines[end + 34]);
+        assert_eq!(lines[end + 34], "3 runs");
+        assert!(lines[end + 35].starts_with("1; 0.3; 300; ") && lines[end + 35].ends_with("; "), "{}", lines[end + 35]);
         assert_eq!(lines.last(), Some(&"."));
         assert!(matches!(ompl_log(&records(), "nowhere", &meta()), Err(OmplLogError::NoRecords { .. })));
     }
@@ -560,7 +561,7 @@ mod tests {
         let mut broken: Vec<String> = lines.iter().map(|s| s.to_string()).collect();
         broken[run] = broken[run].trim_end_matches("; ").to_string();
         let e = err(&broken.join("\n"));
-        assert!(e.starts_with(&format!("line {}: a run of planner slice-rrt:learned needs 17 values", run + 1)), "{e}");
+        assert!(e.starts_with(&format!("line {}: a run of planner slice-rrt:learned needs 18 values", run + 1)), "{e}");
         // A missing '.'.
         let e = err(text.trim_end().trim_end_matches('.'));
         assert!(e.contains("where '.' should be") || e.contains("expected '<n> progress properties"), "{e}");

@@ -30,6 +30,13 @@ pub fn shortcut(search: &mut Search, mut actions: Vec<EdgeStep>, progress: &mut 
         let mut state = from;
         let mut ok = true;
         let direct = search.steer(&state.robot, &target_robot);
+        // The candidate is actions[..i], then `direct` instead of actions[i..j], then actions[j..]
+        // replayed: with `direct` longer than what it replaces it has more actions than the plan
+        // (unless it reached the goal early, which a replay of the same pushes hardly does), so
+        // nothing is propagated for it.
+        if direct.len() > j - i {
+            continue;
+        }
         for command in direct {
             match search.propagate(&state, command) {
                 Some((action, settle_steps, end)) => {
@@ -59,7 +66,8 @@ pub fn shortcut(search: &mut Search, mut actions: Vec<EdgeStep>, progress: &mut 
                     break;
                 }
             }
-            if candidate.len() >= n {
+            // The rest would be cut at the goal anyway (below): do not propagate it.
+            if candidate.len() >= n || search.scene.is_goal(&state.objects) {
                 break;
             }
         }

@@ -30,8 +30,16 @@ impl TempDir {
     pub fn path(&self) -> &Path {
         &self.0
     }
-    pub fn join(&self, p: &str) -> PathBuf {
+    pub fn join(&self, p: impl AsRef<Path>) -> PathBuf {
         self.0.join(p)
+    }
+}
+
+/// A `&TempDir` goes wherever a `&Path` does.
+impl std::ops::Deref for TempDir {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
     }
 }
 
