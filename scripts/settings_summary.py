@@ -31,7 +31,9 @@ print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|")
 for (scene, config), by in sorted(rows.items()):
     base = None
     for name in names:
-        rs = by[name]
+        rs = by.get(name)
+        if not rs:  # a variant not run (yet) for this cell
+            continue
         steps = sum(search(r)[0] for r in rs)
         props = sum(search(r)[1] for r in rs)
         its = sum(search(r)[2] for r in rs)
