@@ -342,7 +342,7 @@ fn the_ompl_log_parses_and_holds_every_trial() {
     assert!(header[0].ends_with(" is the random seed") && header[0].split_whitespace().next().unwrap().parse::<u64>().is_ok(), "{}", header[0]);
     assert_eq!(header[1..4], ["inf seconds per run", "0 MB per run", "4 runs per planner"]);
     assert!(header[4].ends_with(" seconds spent to collect the data"));
-    assert_eq!(header[5..], ["1 enum type", "status|solved|iteration budget|time limit|interrupted", "2 planners"]);
+    assert_eq!(header[5..], ["1 enum type", "status|solved|iteration budget|time limit|interrupted|step limit", "2 planners"]);
     let mut i = end + 9;
     for name in ["slice-rrt:simple", "rrt"] {
         assert_eq!(ls[i], name);
@@ -414,11 +414,12 @@ fn an_existing_records_file_needs_resume_and_the_same_settings() {
     let name = file.display().to_string();
     let out = nudge(&run_args(&file, 1, 1, &small));
     assert_bad_input(&out, &[&name, "--resume"], "an existing file without --resume");
-    // Resuming with another budget, seed or time cap would mix trials of two studies.
+    // Resuming with another budget, seed, time or step cap would mix trials of two studies.
     for (extra, needle) in [
         (&["--iterations", "3"][..], "--iterations"),
         (&["--seed", "8"][..], "--seed"),
         (&["--time-cap", "100"][..], "--time-cap"),
+        (&["--step-cap", "5000"][..], "--step-cap"),
         (&["--rest-velocity", "0.005"][..], "physics '--rest-velocity 0.005'"),
     ] {
         let mut flags = small.to_vec();

@@ -76,7 +76,7 @@ impl RecordFormat {
 }
 
 /// The [`TrialRecord`] field names in declaration order: the CSV header.
-pub const CSV_FIELDS: [&str; 28] = [
+pub const CSV_FIELDS: [&str; 29] = [
     "scene",
     "configuration",
     "algorithm",
@@ -85,6 +85,7 @@ pub const CSV_FIELDS: [&str; 28] = [
     "seed",
     "max_iterations",
     "time_cap_s",
+    "step_cap",
     "solved",
     "first_solution_iteration",
     "first_solution_time_s",
@@ -108,7 +109,7 @@ pub const CSV_FIELDS: [&str; 28] = [
 ];
 
 /// Columns a CSV file may lack (written before they existed); they read as empty.
-const OPTIONAL_CSV_FIELDS: [&str; 3] = ["first_solution_mj_steps", "first_solution_propagations", "physics"];
+const OPTIONAL_CSV_FIELDS: [&str; 4] = ["step_cap", "first_solution_mj_steps", "first_solution_propagations", "physics"];
 
 /// The snake-case name of an exit reason (as serde writes it).
 pub fn exit_reason_name(e: ExitReason) -> &'static str {
@@ -116,6 +117,7 @@ pub fn exit_reason_name(e: ExitReason) -> &'static str {
         ExitReason::Solved => "solved",
         ExitReason::Iterations => "iterations",
         ExitReason::TimeLimit => "time_limit",
+        ExitReason::StepLimit => "step_limit",
         ExitReason::Interrupted => "interrupted",
     }
 }
@@ -126,13 +128,14 @@ pub fn parse_exit_reason(s: &str) -> Option<ExitReason> {
         "solved" => ExitReason::Solved,
         "iterations" => ExitReason::Iterations,
         "time_limit" => ExitReason::TimeLimit,
+        "step_limit" => ExitReason::StepLimit,
         "interrupted" => ExitReason::Interrupted,
         _ => return None,
     })
 }
 
 /// The record's values in [`CSV_FIELDS`] order, unquoted.
-fn csv_values(r: &TrialRecord) -> [String; 28] {
+fn csv_values(r: &TrialRecord) -> [String; 29] {
     let f = |v: f64| format!("{v}");
     [
         r.scene.clone(),
@@ -143,6 +146,7 @@ fn csv_values(r: &TrialRecord) -> [String; 28] {
         r.seed.to_string(),
         r.max_iterations.to_string(),
         f(r.time_cap_s),
+        r.step_cap.to_string(),
         r.solved.to_string(),
         r.first_solution_iteration.map(|v| v.to_string()).unwrap_or_default(),
         r.first_solution_time_s.map(f).unwrap_or_default(),
@@ -306,6 +310,7 @@ fn record_from_row(row: &BTreeMap<&str, &str>) -> Result<TrialRecord, String> {
         seed: parse_field(row, "seed")?,
         max_iterations: parse_field(row, "max_iterations")?,
         time_cap_s: parse_field(row, "time_cap_s")?,
+        step_cap: if row.contains_key("step_cap") { parse_field(row, "step_cap")? } else { 0 },
         solved: parse_field(row, "solved")?,
         first_solution_iteration: parse_optional(row, "first_solution_iteration")?,
         first_solution_time_s: parse_optional(row, "first_solution_time_s")?,
@@ -325,7 +330,7 @@ fn record_from_row(row: &BTreeMap<&str, &str>) -> Result<TrialRecord, String> {
         guidance_time_s: parse_field(row, "guidance_time_s")?,
         physics_share: parse_field(row, "physics_share")?,
         exit_reason: parse_exit_reason(exit)
-            .ok_or_else(|| format!("exit_reason = '{exit}': expected solved, iterations, time_limit or interrupted"))?,
+            .ok_or_else(|| format!("exit_reason = '{exit}': expected solved, iterations, time_limit, step_limit or interrupted"))?,
         physics: row.get("physics").map(|v| v.to_string()).unwrap_or_default(),
     })
 }
@@ -566,6 +571,7 @@ pub(crate) mod tests {
             seed: 0xDEAD_BEEF_0000_0000 + trial as u64,
             max_iterations: 10_000,
             time_cap_s: 600.0,
+            step_cap: 25_000_000,
             solved: true,
             first_solution_iteration: Some(1234 + trial as u64),
             first_solution_time_s: Some(12.345678901234567),
@@ -644,7 +650,7 @@ pub(crate) mod tests {
 
     #[test]
     fn records_from_before_the_optional_fields_read_as_absent() {
-        let r = TrialRecord { first_solution_mj_steps: None, first_solution_propagations: None, ..sample("s", "rrt", 4) };
+        let r = TrialRecord { step_cap: 0, first_solution_mj_steps: None, first_solution_propagations: None, ..sample("s", "rrt", 4) };
         let kept: Vec<usize> = (0..CSV_FIELDS.len()).filter(|&i| !OPTIONAL_CSV_FIELDS.contains(&CSV_FIELDS[i])).collect();
         let values = csv_values(&r);
         let header: Vec<&str> = kept.iter().map(|&i| CSV_FIELDS[i]).collect();
@@ -686,7 +692,7 @@ pub(crate) mod tests {
 
         let short = format!("{}\n\n{}\n", good.lines().next().unwrap(), "a,b,c");
         let e = parse_csv(&short, Path::new("runs.csv")).unwrap_err();
-        assert!(e.to_string().starts_with("runs.csv:3: 3 fields, the header has 28"), "{e}");
+        assert!(e.to_string().starts_with("runs.csv:3: 3 fields, the header has 29"), "{e}");
 
         let e = parse_csv(&good.replacen("nodes", "knots", 1), Path::new("runs.csv")).unwrap_err();
         assert!(e.to_string().contains("runs.csv:1: unknown column 'knots'"), "{e}");

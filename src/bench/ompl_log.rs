@@ -17,13 +17,13 @@
 //! 20 runs per planner                          the largest run count
 //! 1234.5 seconds spent to collect the data     sum of the trials' planning times
 //! 1 enum type
-//! status|solved|iteration budget|time limit|interrupted
+//! status|solved|iteration budget|time limit|interrupted|step limit
 //! 3 planners
 //! slice-rrt:learned                            planner = configuration label
-//! 4 common properties
+//! 5 common properties
 //! algorithm = slice-rrt                        planner settings
 //! ...
-//! 16 properties for each run
+//! 18 properties for each run
 //! solved BOOLEAN                               name TYPE
 //! ...
 //! 20 runs
@@ -78,8 +78,13 @@ impl PropertyType {
 }
 
 /// The exit reasons in the order of the `status` enum's values.
-pub const STATUS_VALUES: [(ExitReason, &str); 4] =
-    [(ExitReason::Solved, "solved"), (ExitReason::Iterations, "iteration budget"), (ExitReason::TimeLimit, "time limit"), (ExitReason::Interrupted, "interrupted")];
+pub const STATUS_VALUES: [(ExitReason, &str); 5] = [
+    (ExitReason::Solved, "solved"),
+    (ExitReason::Iterations, "iteration budget"),
+    (ExitReason::TimeLimit, "time limit"),
+    (ExitReason::Interrupted, "interrupted"),
+    (ExitReason::StepLimit, "step limit"),
+];
 
 fn real(v: f64) -> String {
     if v.is_nan() {
@@ -255,11 +260,12 @@ pub fn ompl_log(records: &[TrialRecord], scene: &str, meta: &OmplLogMeta) -> Res
     for (label, runs) in &planners {
         let first = runs[0];
         let _ = writeln!(out, "{label}");
-        let _ = writeln!(out, "4 common properties");
+        let _ = writeln!(out, "5 common properties");
         let _ = writeln!(out, "algorithm = {}", token(&first.algorithm));
         let _ = writeln!(out, "guidance = {}", token(&first.guidance));
         let _ = writeln!(out, "max_iterations = {}", runs.iter().map(|r| r.max_iterations).max().unwrap_or(0));
         let _ = writeln!(out, "time_cap_s = {}", real(runs.iter().map(|r| r.time_cap_s).fold(0.0, f64::max)));
+        let _ = writeln!(out, "step_cap = {}", runs.iter().map(|r| r.step_cap).max().unwrap_or(0));
         let _ = writeln!(out, "{} properties for each run", RUN_PROPERTIES.len());
         for (name, ty, _) in RUN_PROPERTIES {
             let _ = writeln!(out, "{name} {}", ty.name());
@@ -535,18 +541,19 @@ mod tests {
                 "3 runs per planner",
                 &format!("{total} seconds spent to collect the data"),
                 "1 enum type",
-                "status|solved|iteration budget|time limit|interrupted",
+                "status|solved|iteration budget|time limit|interrupted|step limit",
                 "2 planners",
                 "slice-rrt:learned",
             ]
         );
-        assert_eq!(lines[end + 10], "4 common properties");
-        assert_eq!(lines[end + 15], "18 properties for each run");
-        assert_eq!(lines[end + 16], "solved BOOLEAN");
-        assert_eq!(lines[end + 21], "graph states INTEGER");
-        assert_eq!(lines[end + 24], "status ENUM");
-        assert_eq!(lines[end + 34], "3 runs");
-        assert!(lines[end + 35].starts_with("1; 0.3; 300; ") && lines[end + 35].ends_with("; "), "{}", lines[end + 35]);
+        assert_eq!(lines[end + 10], "5 common properties");
+        assert_eq!(lines[end + 15], "step_cap = 25000000");
+        assert_eq!(lines[end + 16], "18 properties for each run");
+        assert_eq!(lines[end + 17], "solved BOOLEAN");
+        assert_eq!(lines[end + 22], "graph states INTEGER");
+        assert_eq!(lines[end + 25], "status ENUM");
+        assert_eq!(lines[end + 35], "3 runs");
+        assert!(lines[end + 36].starts_with("1; 0.3; 300; ") && lines[end + 36].ends_with("; "), "{}", lines[end + 36]);
         assert_eq!(lines.last(), Some(&"."));
         assert!(matches!(ompl_log(&records(), "nowhere", &meta()), Err(OmplLogError::NoRecords { .. })));
     }

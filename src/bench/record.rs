@@ -27,6 +27,7 @@ pub enum ExitReason {
     Solved,
     Iterations,
     TimeLimit,
+    StepLimit,
     Interrupted,
 }
 
@@ -44,6 +45,10 @@ pub struct TrialRecord {
     /// Iteration budget and per-trial time cap (s, 0 = none).
     pub max_iterations: u64,
     pub time_cap_s: f64,
+    /// Per-trial budget of MuJoCo steps for the search (0 = none; records written before the
+    /// field existed had none).
+    #[serde(default)]
+    pub step_cap: u64,
     pub solved: bool,
     /// Iteration (1-based) at which the first solution was found.
     pub first_solution_iteration: Option<u64>,

@@ -8,7 +8,8 @@
 //!   curve is the empirical probability of solving within k iterations.
 //! * Trials that ended `interrupted` without a solution (Ctrl-C) are left out of every
 //!   statistic — we do not know how they would have ended — and counted separately.
-//! * Trials stopped by the time cap (`time_limit`) count as failures at every budget; the
+//! * Trials stopped by the time cap (`time_limit`) or the step cap (`step_limit`) count as
+//!   failures at every budget; the
 //!   summary says how many there were, since they make the iteration curve pessimistic.
 //! * Comparing times to solution across configurations treats unsolved trials as censored
 //!   (solved "later than anything observed"): the censored median is the smallest time by which
@@ -255,9 +256,9 @@ impl Group<'_> {
         median(self.trials.iter().map(|r| r.physics_share))
     }
 
-    /// Trials that the time cap stopped.
-    pub fn time_cap_hits(&self) -> usize {
-        self.trials.iter().filter(|r| r.exit_reason == ExitReason::TimeLimit).count()
+    /// Trials that the time cap or the step cap stopped.
+    pub fn cap_hits(&self) -> usize {
+        self.trials.iter().filter(|r| matches!(r.exit_reason, ExitReason::TimeLimit | ExitReason::StepLimit)).count()
     }
 
     /// How many trials ended for each reason, e.g. `solved 7, iterations 3`.
@@ -500,6 +501,27 @@ fn scene_budgets(budgets: &[u64], max_iterations: u64) -> Vec<u64> {
     b
 }
 
+/// The caps the records ran with, e.g. `, time cap 120 s, step cap 10000000 MuJoCo steps`
+/// (`cap hit` counts the trials they stopped); empty when there were none.
+fn caps_text<'a>(records: impl Iterator<Item = &'a TrialRecord> + Clone) -> String {
+    let list = |mut v: Vec<String>| {
+        v.dedup();
+        v.join(" / ")
+    };
+    let mut time: Vec<f64> = records.clone().map(|r| r.time_cap_s).filter(|&t| t > 0.0).collect();
+    time.sort_by(f64::total_cmp);
+    let mut steps: Vec<u64> = records.map(|r| r.step_cap).filter(|&s| s > 0).collect();
+    steps.sort_unstable();
+    let mut out = String::new();
+    if !time.is_empty() {
+        out.push_str(&format!(", time cap {} s", list(time.iter().map(|t| sig(*t, 3)).collect())));
+    }
+    if !steps.is_empty() {
+        out.push_str(&format!(", step cap {} MuJoCo steps", list(steps.iter().map(|s| s.to_string()).collect())));
+    }
+    out
+}
+
 /// A Markdown summary: per scene a table with one row per configuration — trials, success
 /// rate within each iteration budget `budgets` (those within the scene's largest budget, plus
 /// that budget) as `rate [low, high]` (95 % Wilson), median time to solution among solved
@@ -521,7 +543,8 @@ pub fn summary_markdown(records: &[TrialRecord], budgets: &[u64]) -> String {
         let cols = scene_budgets(budgets, max_it);
         let total: u64 = gs.iter().map(|g| g.n()).sum();
         let _ = writeln!(out, "## Scene `{scene}`\n");
-        let _ = writeln!(out, "{} configurations, {} trials in all (per configuration: the `trials` column), iteration budget {}.\n", gs.len(), total, max_it);
+        let caps = caps_text(records.iter().filter(|r| r.scene == scene));
+        let _ = writeln!(out, "{} configurations, {} trials in all (per configuration: the `trials` column), iteration budget {}{caps}.\n", gs.len(), total, max_it);
         let mut physics: Vec<&str> = records.iter().filter(|r| r.scene == scene && !r.physics.is_empty()).map(|r| r.physics.as_str()).collect();
         physics.sort_unstable();
         physics.dedup();
@@ -531,7 +554,7 @@ pub fn summary_markdown(records: &[TrialRecord], budgets: &[u64]) -> String {
         }
         let mut header = vec!["configuration".to_string(), "trials".into()];
         header.extend(cols.iter().map(|k| format!("success ≤ {k} it.")));
-        header.extend(["median time to solution (s)", "median plan length (actions)", "median physics share", "time cap hit"].map(String::from));
+        header.extend(["median time to solution (s)", "median plan length (actions)", "median physics share", "cap hit"].map(String::from));
         let _ = writeln!(out, "| {} |", header.join(" | "));
         let align: Vec<&str> = header.iter().enumerate().map(|(i, _)| if i == 0 { ":--" } else { "--:" }).collect();
         let _ = writeln!(out, "| {} |", align.join(" | "));
@@ -547,12 +570,12 @@ pub fn summary_markdown(records: &[TrialRecord], budgets: &[u64]) -> String {
             });
             row.push(g.median_plan_actions().map(count).unwrap_or_else(|| "—".into()));
             row.push(g.median_physics_share().map(|v| format!("{v:.2}")).unwrap_or_else(|| "—".into()));
-            row.push(g.time_cap_hits().to_string());
+            row.push(g.cap_hits().to_string());
             let _ = writeln!(out, "| {} |", row.join(" | "));
         }
         let _ = writeln!(
             out,
-            "\nSuccess: fraction of the trials whose first solution came within the budget, with its 95 % Wilson interval; trials stopped by the time cap count as failures, interrupted unsolved trials are left out. Medians of time and plan length are over solved trials.\n"
+            "\nSuccess: fraction of the trials whose first solution came within the budget, with its 95 % Wilson interval; trials stopped by a cap count as failures, interrupted unsolved trials are left out. Medians of time and plan length are over solved trials.\n"
         );
         if gs.len() >= 2 {
             let _ = writeln!(out, "Ratios of censored median times to solution (unsolved trials count as slower than any solved one; the median is the time by which half of the trials had solved):\n");
@@ -635,7 +658,7 @@ pub(crate) mod tests {
         cut.exit_reason = ExitReason::Interrupted;
         rs.push(cut);
         let g = &groups(&rs)[0];
-        assert_eq!((g.n(), g.interrupted, g.solved(), g.time_cap_hits()), (5, 1, 3, 1));
+        assert_eq!((g.n(), g.interrupted, g.solved(), g.cap_hits()), (5, 1, 3, 1));
         assert_eq!(g.median_time_to_solution(), Some(2.0));
         // 3 of 5 solved: the 3rd smallest time.
         assert_eq!(g.censored_median_time(), Some(3.0));

@@ -137,6 +137,7 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
         seed,
         max_iterations: plan.params.iterations,
         time_cap_s: plan.params.time_limit_s,
+        step_cap: plan.params.step_limit,
         solved: r.solved,
         first_solution_iteration: s.first_solution_iteration,
         first_solution_time_s: s.first_solution_time_s,
@@ -161,6 +162,7 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
             StopReason::Solved => ExitReason::Solved,
             StopReason::Iterations => ExitReason::Iterations,
             StopReason::TimeLimit => ExitReason::TimeLimit,
+            StopReason::StepLimit => ExitReason::StepLimit,
             StopReason::Interrupted => ExitReason::Interrupted,
         },
         physics: plan.physics.clone(),
@@ -183,13 +185,18 @@ mod tests {
 
     /// rrt on push_one, `trials` trials of `iterations` iterations, on `threads` workers.
     fn with_plan<T>(trials: u32, iterations: u64, threads: usize, f: impl FnOnce(&BenchPlan) -> T) -> T {
+        with_step_cap(trials, iterations, 0, threads, f)
+    }
+
+    /// As [`with_plan`], with a step cap (0 = none).
+    fn with_step_cap<T>(trials: u32, iterations: u64, step_limit: u64, threads: usize, f: impl FnOnce(&BenchPlan) -> T) -> T {
         let loaded = crate::scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/push_one.xml")).unwrap();
         let factory = |l: &LoadedScene, g: &str| crate::guidance::build(g, &l.scene, None, std::path::Path::new("models"));
         let plan = BenchPlan {
             scenes: vec![("push_one".into(), loaded)],
             configurations: parse_configurations("rrt").unwrap(),
             trials,
-            params: PlannerParams { iterations, time_limit_s: 0.0, ..PlannerParams::default() },
+            params: PlannerParams { iterations, time_limit_s: 0.0, step_limit, ..PlannerParams::default() },
             settings: PropagationSettings::default(),
             physics: String::new(),
             base_seed: 1,
@@ -228,6 +235,33 @@ mod tests {
         let mut trials = seen.into_inner().unwrap();
         trials.sort_unstable();
         assert_eq!(trials, [0, 1, 2]);
+    }
+
+    #[test]
+    fn the_step_cap_stops_every_trial_at_the_same_point_on_any_thread_count() {
+        const CAP: u64 = 3000;
+        let records = |threads| {
+            let seen = Mutex::new(Vec::new());
+            let on_record = |r: &TrialRecord| {
+                seen.lock().unwrap().push(r.clone());
+                Ok(())
+            };
+            assert_eq!(with_step_cap(3, 1_000_000, CAP, threads, |plan| run(plan, &AtomicBool::new(false), &on_record)), Ok(3));
+            let mut rs = seen.into_inner().unwrap();
+            rs.sort_by_key(|r| r.trial);
+            // Wall-clock fields aside, a record is a function of the seed and the caps.
+            for r in &mut rs {
+                (r.first_solution_time_s, r.planning_time_s, r.physics_time_s, r.guidance_time_s, r.physics_share) = (None, 0.0, 0.0, 0.0, 0.0);
+            }
+            rs
+        };
+        let one = records(1);
+        for r in &one {
+            assert_eq!((r.exit_reason, r.step_cap, r.solved), (ExitReason::StepLimit, CAP, false), "{r:?}");
+            // Checked before each iteration: the cap is passed by at most one iteration's steps.
+            assert!(r.mj_steps >= CAP && r.iterations < 1_000_000, "{r:?}");
+        }
+        assert_eq!(one, records(2));
     }
 
     #[test]

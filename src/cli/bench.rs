@@ -65,6 +65,10 @@ pub struct RunArgs {
     /// Per-trial wall-clock cap, seconds (0 = none); reported in the records when it bites.
     #[arg(long, default_value_t = 300.0)]
     pub time_cap: f64,
+    /// Per-trial budget of MuJoCo steps for the search (0 = none). Unlike --time-cap it stops a
+    /// trial at the same point on any machine and under any load, so capped records reproduce.
+    #[arg(long, default_value_t = 0)]
+    pub step_cap: u64,
     /// Base seed; each trial's seed derives from (seed, scene, configuration, trial).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -136,6 +140,9 @@ fn read_done(path: &Path, plan: &BenchPlan) -> Result<HashSet<(String, String, u
             if r.time_cap_s != plan.params.time_limit_s {
                 return Err(other(format!("--time-cap {}, not --time-cap {}", r.time_cap_s, plan.params.time_limit_s)));
             }
+            if r.step_cap != plan.params.step_limit {
+                return Err(other(format!("--step-cap {}, not --step-cap {}", r.step_cap, plan.params.step_limit)));
+            }
             if r.seed != bench_run::trial_seed(plan.base_seed, &r.scene, &r.configuration, r.trial) {
                 return Err(other(format!("another base seed than --seed {}", plan.base_seed)));
             }
@@ -156,7 +163,8 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
     if args.trials == 0 {
         return Err(usage("--trials must be at least 1"));
     }
-    let params = super::plan::planner_params(None, &[], Some(args.iterations), Some(args.time_cap))?;
+    let mut params = super::plan::planner_params(None, &[], Some(args.iterations), Some(args.time_cap))?;
+    params.step_limit = args.step_cap;
     let overrides = args.physics.overrides()?;
     let settings = args.physics.settings()?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?.unwrap_or((0, 1));

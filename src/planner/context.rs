@@ -23,6 +23,7 @@ pub enum StopReason {
     Solved,
     Iterations,
     TimeLimit,
+    StepLimit,
     Interrupted,
 }
 
@@ -96,6 +97,8 @@ impl<'a> Search<'a> {
             Some(StopReason::Iterations)
         } else if self.params.time_limit_s > 0.0 && self.started.elapsed().as_secs_f64() > self.params.time_limit_s {
             Some(StopReason::TimeLimit)
+        } else if self.params.step_limit > 0 && self.sim.counters.mj_steps >= self.params.step_limit {
+            Some(StopReason::StepLimit)
         } else {
             None
         };

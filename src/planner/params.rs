@@ -45,6 +45,9 @@ pub struct PlannerParams {
     pub iterations: u64,
     /// Wall-clock limit, seconds (0 = none). When it binds, results depend on machine speed.
     pub time_limit_s: f64,
+    /// Budget of MuJoCo steps for the search (0 = none), checked before each iteration. Unlike
+    /// the time limit it binds at the same point on every machine and under any load.
+    pub step_limit: u64,
     /// Probability that a sampled slice puts every target in its goal.
     pub goal_bias: f64,
     /// Probability that t is a target object (beyond the uniform choice).
@@ -83,6 +86,7 @@ impl Default for PlannerParams {
         PlannerParams {
             iterations: 10_000,
             time_limit_s: 180.0,
+            step_limit: 0,
             goal_bias: 0.1,
             target_bias: 0.1,
             robot_bias: 0.1,
