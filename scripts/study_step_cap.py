@@ -1,0 +1,43 @@
+"""Carries a study run under a wall-clock cap over to a step cap, keeping only what is exact.
+
+    python3 scripts/study_step_cap.py STEP_CAP IN.jsonl OUT.jsonl
+
+A trial's record is a function of its seed, its settings and the caps. Under a step cap S and no
+time cap, a trial that the time cap did not stop and whose search stayed below S steps runs the
+same way (the cap is checked before each iteration, against the steps so far), so its record
+is kept, with `time_cap_s` 0 and `step_cap` S. Dropped, to be run again with
+`nudge bench run --time-cap 0 --step-cap S --resume`: trials the time cap stopped, interrupted
+ones, and those whose search reached S steps (or may have: a solved record written before
+`first_solution_mj_steps` existed is kept only when its whole run stayed below S).
+Wall-clock fields are kept as measured: they come from the machine that ran the trial.
+"""
+import collections, json, sys
+
+def search_steps(r):
+    """Steps of the search, or an upper bound on them; None when it cannot be known."""
+    if r["solved"]:
+        return r.get("first_solution_mj_steps") if r.get("first_solution_mj_steps") is not None else r["mj_steps"]
+    return r["mj_steps"]
+
+def main():
+    if len(sys.argv) != 4:
+        sys.exit(__doc__)
+    cap, src, dst = int(sys.argv[1]), sys.argv[2], sys.argv[3]
+    kept, dropped = [], collections.Counter()
+    for line in open(src):
+        if not line.strip():
+            continue
+        r = json.loads(line)
+        if r["exit_reason"] in ("time_limit", "interrupted"):
+            dropped[r["exit_reason"]] += 1
+        elif search_steps(r) >= cap:
+            dropped[f"search reached {cap} steps"] += 1
+        else:
+            r["time_cap_s"], r["step_cap"] = 0.0, cap
+            kept.append(r)
+    with open(dst, "w") as f:
+        for r in kept:
+            f.write(json.dumps(r, separators=(",", ":")) + "\n")
+    print(f"{dst}: kept {len(kept)} records; dropped " + (", ".join(f"{n} ({why})" for why, n in dropped.items()) or "none"))
+
+main()
