@@ -1,6 +1,6 @@
 """Carries a study run under a wall-clock cap over to a step cap, keeping only what is exact.
 
-    python3 scripts/study_step_cap.py STEP_CAP IN.jsonl OUT.jsonl
+    python3 scripts/study_step_cap.py STEP_CAP IN.jsonl OUT.jsonl [--need-steps]
 
 A trial's record is a function of its seed, its settings and the caps. Under a step cap S and no
 time cap, a trial that the time cap did not stop and whose search stayed below S steps runs the
@@ -9,7 +9,9 @@ is kept, with `time_cap_s` 0 and `step_cap` S. Dropped, to be run again with
 `nudge bench run --time-cap 0 --step-cap S --resume`: trials the time cap stopped, interrupted
 ones, and those whose search reached S steps (or may have: a solved record written before
 `first_solution_mj_steps` existed is kept only when its whole run stayed below S).
-Wall-clock fields are kept as measured: they come from the machine that ran the trial.
+With --need-steps, solved records without `first_solution_mj_steps` are dropped too, so that
+the re-run gives every trial its MuJoCo steps to the first solution (the report's steps
+headline). Wall-clock fields are kept as measured: they come from the machine that ran the trial.
 """
 import collections, json, sys
 
@@ -20,9 +22,11 @@ def search_steps(r):
     return r["mj_steps"]
 
 def main():
-    if len(sys.argv) != 4:
+    args = [a for a in sys.argv[1:] if a != "--need-steps"]
+    need_steps = len(args) < len(sys.argv) - 1
+    if len(args) != 3:
         sys.exit(__doc__)
-    cap, src, dst = int(sys.argv[1]), sys.argv[2], sys.argv[3]
+    cap, src, dst = int(args[0]), args[1], args[2]
     kept, dropped = [], collections.Counter()
     for line in open(src):
         if not line.strip():
@@ -32,6 +36,8 @@ def main():
             dropped[r["exit_reason"]] += 1
         elif search_steps(r) >= cap:
             dropped[f"search reached {cap} steps"] += 1
+        elif need_steps and r["solved"] and r.get("first_solution_mj_steps") is None:
+            dropped["no steps to the first solution"] += 1
         else:
             r["time_cap_s"], r["step_cap"] = 0.0, cap
             kept.append(r)
