@@ -16,7 +16,8 @@ headline). Wall-clock fields are kept as measured: they come from the machine th
 import collections, json, sys
 
 def search_steps(r):
-    """Steps of the search, or an upper bound on them; None when it cannot be known."""
+    """Steps of the search, or an upper bound on them (the whole run's steps, for a solved record
+    written before `first_solution_mj_steps` existed)."""
     if r["solved"]:
         return r.get("first_solution_mj_steps") if r.get("first_solution_mj_steps") is not None else r["mj_steps"]
     return r["mj_steps"]

@@ -11,7 +11,6 @@ fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_nudge")
 }
 
-
 fn copy_model(to: &Path) {
     std::fs::create_dir_all(to).unwrap();
     for f in ["model.json", "generator.onnx", "policy.onnx"] {

@@ -9,8 +9,8 @@
 //! * Trials that ended `interrupted` without a solution (Ctrl-C) are left out of every
 //!   statistic — we do not know how they would have ended — and counted separately.
 //! * Trials stopped by the time cap (`time_limit`) or the step cap (`step_limit`) count as
-//!   failures at every budget; the
-//!   summary says how many there were, since they make the iteration curve pessimistic.
+//!   failures at every budget; the summary says how many there were, since they make the
+//!   iteration curve pessimistic.
 //! * Comparing times to solution across configurations treats unsolved trials as censored
 //!   (solved "later than anything observed"): the censored median is the smallest time by which
 //!   at least half of the trials had solved, and exists only when at least half solved.
@@ -503,21 +503,19 @@ fn scene_budgets(budgets: &[u64], max_iterations: u64) -> Vec<u64> {
 
 /// The caps the records ran with, e.g. `, time cap 120 s, step cap 10000000 MuJoCo steps`
 /// (`cap hit` counts the trials they stopped); empty when there were none.
-fn caps_text<'a>(records: impl Iterator<Item = &'a TrialRecord> + Clone) -> String {
-    let list = |mut v: Vec<String>| {
-        v.dedup();
-        v.join(" / ")
-    };
-    let mut time: Vec<f64> = records.clone().map(|r| r.time_cap_s).filter(|&t| t > 0.0).collect();
+fn caps_text(records: &[&TrialRecord]) -> String {
+    let mut time: Vec<f64> = records.iter().map(|r| r.time_cap_s).filter(|&t| t > 0.0).collect();
     time.sort_by(f64::total_cmp);
-    let mut steps: Vec<u64> = records.map(|r| r.step_cap).filter(|&s| s > 0).collect();
+    time.dedup();
+    let mut steps: Vec<u64> = records.iter().map(|r| r.step_cap).filter(|&s| s > 0).collect();
     steps.sort_unstable();
+    steps.dedup();
     let mut out = String::new();
     if !time.is_empty() {
-        out.push_str(&format!(", time cap {} s", list(time.iter().map(|t| sig(*t, 3)).collect())));
+        out.push_str(&format!(", time cap {} s", time.iter().map(|t| sig(*t, 3)).collect::<Vec<_>>().join(" / ")));
     }
     if !steps.is_empty() {
-        out.push_str(&format!(", step cap {} MuJoCo steps", list(steps.iter().map(|s| s.to_string()).collect())));
+        out.push_str(&format!(", step cap {} MuJoCo steps", steps.iter().map(u64::to_string).collect::<Vec<_>>().join(" / ")));
     }
     out
 }
@@ -543,7 +541,7 @@ pub fn summary_markdown(records: &[TrialRecord], budgets: &[u64]) -> String {
         let cols = scene_budgets(budgets, max_it);
         let total: u64 = gs.iter().map(|g| g.n()).sum();
         let _ = writeln!(out, "## Scene `{scene}`\n");
-        let caps = caps_text(records.iter().filter(|r| r.scene == scene));
+        let caps = caps_text(&records.iter().filter(|r| r.scene == scene).collect::<Vec<_>>());
         let _ = writeln!(out, "{} configurations, {} trials in all (per configuration: the `trials` column), iteration budget {}{caps}.\n", gs.len(), total, max_it);
         let mut physics: Vec<&str> = records.iter().filter(|r| r.scene == scene && !r.physics.is_empty()).map(|r| r.physics.as_str()).collect();
         physics.sort_unstable();
