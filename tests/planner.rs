@@ -94,16 +94,18 @@ fn unsolved_within_budget_exits_1_and_still_writes_the_plan() {
     let r = Command::new(bin()).args(["replay", "--allow-unsolved"]).arg(&out).output().unwrap();
     assert_eq!(r.status.code(), Some(0));
     // A budget of MuJoCo steps stops the search at the same iteration on every run.
-    let capped = |name: &str| {
+    // The --step-limit flag wins over --param, as --iterations and --time-limit do.
+    let capped = |name: &str, limit: &[&str]| {
         let out = dir.join(name);
-        let o = plan("scenes/two_boxes_wall.xml", "rrt", 1, &out, &["--param", "step_limit=5000"]);
+        let o = plan("scenes/two_boxes_wall.xml", "rrt", 1, &out, limit);
         assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
         without_wall_clock(read_json(&out))
     };
-    let p = capped("c1.json");
+    let p = capped("c1.json", &["--param", "step_limit=5000"]);
     assert_eq!(p["stats"]["stop_reason"], "step_limit");
     assert!(p["stats"]["mj_steps"].as_u64().unwrap() >= 5000 && p["stats"]["iterations"].as_u64().unwrap() < 10_000, "{}", p["stats"]);
-    assert_eq!(p, capped("c2.json"));
+    assert_eq!(p, capped("c2.json", &["--param", "step_limit=5000"]));
+    assert_eq!(p, capped("c3.json", &["--param", "step_limit=1", "--step-limit", "5000"]));
 }
 
 #[test]

@@ -111,29 +111,6 @@ pub const CSV_FIELDS: [&str; 29] = [
 /// Columns a CSV file may lack (written before they existed); they read as empty.
 const OPTIONAL_CSV_FIELDS: [&str; 4] = ["step_cap", "first_solution_mj_steps", "first_solution_propagations", "physics"];
 
-/// The snake-case name of an exit reason (as serde writes it).
-pub fn exit_reason_name(e: ExitReason) -> &'static str {
-    match e {
-        ExitReason::Solved => "solved",
-        ExitReason::Iterations => "iterations",
-        ExitReason::TimeLimit => "time_limit",
-        ExitReason::StepLimit => "step_limit",
-        ExitReason::Interrupted => "interrupted",
-    }
-}
-
-/// The exit reason of a snake-case name.
-pub fn parse_exit_reason(s: &str) -> Option<ExitReason> {
-    Some(match s {
-        "solved" => ExitReason::Solved,
-        "iterations" => ExitReason::Iterations,
-        "time_limit" => ExitReason::TimeLimit,
-        "step_limit" => ExitReason::StepLimit,
-        "interrupted" => ExitReason::Interrupted,
-        _ => return None,
-    })
-}
-
 /// The record's values in [`CSV_FIELDS`] order, unquoted.
 fn csv_values(r: &TrialRecord) -> [String; 29] {
     let f = |v: f64| format!("{v}");
@@ -165,7 +142,7 @@ fn csv_values(r: &TrialRecord) -> [String; 29] {
         f(r.physics_time_s),
         f(r.guidance_time_s),
         f(r.physics_share),
-        exit_reason_name(r.exit_reason).into(),
+        r.exit_reason.name().into(),
         r.physics.clone(),
     ]
 }
@@ -329,7 +306,7 @@ fn record_from_row(row: &BTreeMap<&str, &str>) -> Result<TrialRecord, String> {
         physics_time_s: parse_field(row, "physics_time_s")?,
         guidance_time_s: parse_field(row, "guidance_time_s")?,
         physics_share: parse_field(row, "physics_share")?,
-        exit_reason: parse_exit_reason(exit)
+        exit_reason: ExitReason::from_name(exit)
             .ok_or_else(|| format!("exit_reason = '{exit}': expected solved, iterations, time_limit, step_limit or interrupted"))?,
         physics: row.get("physics").map(|v| v.to_string()).unwrap_or_default(),
     })

@@ -20,16 +20,9 @@ impl Configuration {
     }
 }
 
-/// Why a trial ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ExitReason {
-    Solved,
-    Iterations,
-    TimeLimit,
-    StepLimit,
-    Interrupted,
-}
+/// Why a trial ended: the planner's stop reason, under the name records have always used
+/// (the values and their serde names are the plan's `stats.stop_reason`).
+pub type ExitReason = crate::planner::StopReason;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrialRecord {

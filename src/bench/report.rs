@@ -15,7 +15,6 @@
 //!   (solved "later than anything observed"): the censored median is the smallest time by which
 //!   at least half of the trials had solved, and exists only when at least half solved.
 
-use super::io::exit_reason_name;
 use super::record::{ExitReason, TrialRecord};
 use super::wilson::wilson95;
 use std::collections::BTreeMap;
@@ -265,7 +264,7 @@ impl Group<'_> {
     pub fn exit_reasons(&self) -> String {
         let mut counts: Vec<(&str, usize)> = Vec::new();
         for r in &self.trials {
-            let name = exit_reason_name(r.exit_reason);
+            let name = r.exit_reason.name();
             match counts.iter_mut().find(|(n, _)| *n == name) {
                 Some((_, c)) => *c += 1,
                 None => counts.push((name, 1)),
@@ -512,7 +511,7 @@ fn caps_text(records: &[&TrialRecord]) -> String {
     steps.dedup();
     let mut out = String::new();
     if !time.is_empty() {
-        out.push_str(&format!(", time cap {} s", time.iter().map(|t| sig(*t, 3)).collect::<Vec<_>>().join(" / ")));
+        out.push_str(&format!(", time cap {} s", time.iter().map(f64::to_string).collect::<Vec<_>>().join(" s / ")));
     }
     if !steps.is_empty() {
         out.push_str(&format!(", step cap {} MuJoCo steps", steps.iter().map(u64::to_string).collect::<Vec<_>>().join(" / ")));
@@ -644,6 +643,21 @@ pub(crate) mod tests {
         assert_eq!(t.iter().map(|p| p.x).collect::<Vec<_>>(), [0.0, 0.1, 0.5, 2.0]);
         // A curve never falls.
         assert!(c.windows(2).all(|w| w[1].rate.rate >= w[0].rate.rate));
+    }
+
+    #[test]
+    fn the_scene_line_names_each_distinct_cap_once_and_no_cap_as_nothing() {
+        let mut rs = set("s", "rrt", &[Some(100), None, None, None]);
+        rs[0].time_cap_s = 0.0;
+        rs[1].time_cap_s = 120.0;
+        rs[2].time_cap_s = 120.0;
+        rs[3].time_cap_s = 60.0;
+        rs[2].step_cap = 5_000_000;
+        rs[3].step_cap = 5_000_000;
+        let refs: Vec<&TrialRecord> = rs.iter().collect();
+        assert_eq!(caps_text(&refs), ", time cap 60 s / 120 s, step cap 5000000 MuJoCo steps");
+        let uncapped: Vec<&TrialRecord> = refs[..1].to_vec();
+        assert_eq!(caps_text(&uncapped), "");
     }
 
     #[test]

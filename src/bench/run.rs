@@ -2,9 +2,9 @@
 //! each trial seeded from (base seed, scene, configuration, trial index) so that records do
 //! not depend on the thread count; finished trials are appended as JSON lines at once.
 
-use super::record::{Configuration, ExitReason, TrialRecord};
+use super::record::{Configuration, TrialRecord};
 use crate::physics::{MujocoPropagator, PropagationSettings};
-use crate::planner::{self, Algorithm, PlannerParams, Silent, StopReason};
+use crate::planner::{self, Algorithm, PlannerParams, Silent};
 use crate::scene::LoadedScene;
 use rayon::prelude::*;
 use sha2::{Digest, Sha256};
@@ -158,13 +158,7 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
         // Over the whole trial: physics_time_s also counts shortcutting's propagations, so
         // dividing it by the search time alone overshot 1 (and was clamped) for solved trials.
         physics_share: if s.planning_time_s > 0.0 { (s.physics_time_s / s.planning_time_s).min(1.0) } else { 0.0 },
-        exit_reason: match s.stop_reason {
-            StopReason::Solved => ExitReason::Solved,
-            StopReason::Iterations => ExitReason::Iterations,
-            StopReason::TimeLimit => ExitReason::TimeLimit,
-            StopReason::StepLimit => ExitReason::StepLimit,
-            StopReason::Interrupted => ExitReason::Interrupted,
-        },
+        exit_reason: s.stop_reason,
         physics: plan.physics.clone(),
     })
 }
@@ -172,6 +166,7 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bench::record::ExitReason;
 
     #[test]
     fn trial_seeds_differ_by_every_part() {

@@ -163,8 +163,8 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
     if args.trials == 0 {
         return Err(usage("--trials must be at least 1"));
     }
-    let mut params = super::plan::planner_params(None, &[], Some(args.iterations), Some(args.time_cap))?;
-    params.step_limit = args.step_cap;
+    let budget = super::plan::Budget { iterations: Some(args.iterations), time_limit_s: Some(args.time_cap), step_limit: Some(args.step_cap) };
+    let params = super::plan::planner_params(None, &[], budget)?;
     let overrides = args.physics.overrides()?;
     let settings = args.physics.settings()?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?.unwrap_or((0, 1));

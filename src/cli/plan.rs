@@ -28,6 +28,10 @@ pub struct PlanArgs {
     /// Wall-clock limit in seconds, 0 for none (default 180).
     #[arg(long)]
     pub time_limit: Option<f64>,
+    /// Budget of MuJoCo steps for the search, 0 for none (default 0); unlike the time
+    /// limit it stops a run at the same point on any machine.
+    #[arg(long)]
+    pub step_limit: Option<u64>,
     /// The random seed; the same scene, flags and seed give the same plan.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -47,8 +51,16 @@ pub struct PlanArgs {
     pub physics: PhysicsArgs,
 }
 
+/// The budget flags, which win over --config and --param.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Budget {
+    pub iterations: Option<u64>,
+    pub time_limit_s: Option<f64>,
+    pub step_limit: Option<u64>,
+}
+
 /// Reads --config and --param into validated parameters.
-pub fn planner_params(config: Option<&PathBuf>, params: &[String], iterations: Option<u64>, time_limit: Option<f64>) -> Result<PlannerParams, nudge::Error> {
+pub fn planner_params(config: Option<&PathBuf>, params: &[String], budget: Budget) -> Result<PlannerParams, nudge::Error> {
     let mut table: toml::Table = match config {
         Some(path) => {
             let text = std::fs::read_to_string(path).map_err(|e| nudge::Error::Io { path: path.clone(), message: format!("cannot read the config: {e}") })?;
@@ -65,11 +77,16 @@ pub fn planner_params(config: Option<&PathBuf>, params: &[String], iterations: O
             .ok_or_else(|| nudge::Error::Usage(format!("--param '{p}': '{v}' is not a number or boolean")))?;
         table.insert(k.trim().to_string(), value);
     }
-    if let Some(n) = iterations {
-        table.insert("iterations".into(), toml::Value::Integer(n.min(i64::MAX as u64) as i64));
+    // TOML integers are i64; a larger count is no different from i64::MAX in practice.
+    let integer = |n: u64| toml::Value::Integer(n.min(i64::MAX as u64) as i64);
+    if let Some(n) = budget.iterations {
+        table.insert("iterations".into(), integer(n));
     }
-    if let Some(t) = time_limit {
+    if let Some(t) = budget.time_limit_s {
         table.insert("time_limit_s".into(), toml::Value::Float(t));
+    }
+    if let Some(n) = budget.step_limit {
+        table.insert("step_limit".into(), integer(n));
     }
     let origin = config.map(|p| p.display().to_string()).unwrap_or_else(|| "--param".into());
     let params: PlannerParams = table.try_into().map_err(|e: toml::de::Error| nudge::Error::Usage(format!("{origin}: {}", e.message())))?;
@@ -99,7 +116,8 @@ impl Progress for Bar {
 pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     let overrides = args.physics.overrides()?;
     let settings = args.physics.settings()?;
-    let params = planner_params(args.config.as_ref(), &args.params, args.iterations, args.time_limit)?;
+    let budget = Budget { iterations: args.iterations, time_limit_s: args.time_limit, step_limit: args.step_limit };
+    let params = planner_params(args.config.as_ref(), &args.params, budget)?;
     let loaded = nudge::open_scene(&args.scene, &overrides)?;
     let scene = loaded.scene.clone();
     if scene.targets().next().is_none() {

@@ -10,13 +10,14 @@ use crate::plan::{objects_moved, ActionKind, MOVED_TOLERANCE};
 use crate::scene::Scene;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
-/// Why the search loop ended.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+/// Why the search loop ended: a plan's `stats.stop_reason` and a benchmark record's
+/// `exit_reason`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StopReason {
     #[default]
@@ -25,6 +26,25 @@ pub enum StopReason {
     TimeLimit,
     StepLimit,
     Interrupted,
+}
+
+impl StopReason {
+    pub const ALL: [StopReason; 5] = [StopReason::Solved, StopReason::Iterations, StopReason::TimeLimit, StopReason::StepLimit, StopReason::Interrupted];
+
+    /// The snake-case name serde writes (plans, JSON lines) and CSV records use.
+    pub fn name(self) -> &'static str {
+        match self {
+            StopReason::Solved => "solved",
+            StopReason::Iterations => "iterations",
+            StopReason::TimeLimit => "time_limit",
+            StopReason::StepLimit => "step_limit",
+            StopReason::Interrupted => "interrupted",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<StopReason> {
+        StopReason::ALL.into_iter().find(|r| r.name() == name)
+    }
 }
 
 /// The generator and policy a search uses.
@@ -312,6 +332,15 @@ pub fn steer(a: &Pose2, b: &Pose2, limits: &ActionLimits, max_actions: u32) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn stop_reason_names_are_the_ones_serde_writes_and_read_back() {
+        for r in StopReason::ALL {
+            assert_eq!(serde_json::to_value(r).unwrap(), r.name());
+            assert_eq!(StopReason::from_name(r.name()), Some(r));
+        }
+        assert_eq!(StopReason::from_name("timeout"), None);
+    }
 
     const LIMITS: ActionLimits = ActionLimits { velocity: [[-0.6, 0.6], [-0.6, 0.6], [-1.4, 1.4]], duration: [0.05, 0.6] };
 
