@@ -466,6 +466,40 @@ pub fn headline_markdown(records: &[TrialRecord]) -> String {
         }
         out.push('\n');
     }
+    out.push_str(&cells_markdown(records, &configurations));
+    out
+}
+
+/// The study's state at a glance: per scene and configuration, solved trials of those run,
+/// with the cap hits and the interrupted trials (left out of every statistic).
+fn cells_markdown(records: &[TrialRecord], configurations: &[&str]) -> String {
+    let all = groups(records);
+    let mut out = String::from("Trials per cell: solved / run (cap hits, `+k` interrupted and left out):\n\n");
+    let mut header = vec!["scene".to_string()];
+    header.extend(configurations.iter().map(|c| format!("`{c}`")));
+    let _ = writeln!(out, "| {} |", header.join(" | "));
+    let _ = writeln!(out, "| :-- |{}", " --: |".repeat(configurations.len()));
+    for scene in scenes(records) {
+        let mut row = vec![format!("`{scene}`")];
+        for &configuration in configurations {
+            let cell = match all.iter().find(|g| g.scene == scene && g.configuration == configuration) {
+                None => "—".to_string(),
+                Some(g) => {
+                    let mut cell = format!("{} / {}", g.solved(), g.n());
+                    if g.cap_hits() > 0 {
+                        cell.push_str(&format!(" ({} capped)", g.cap_hits()));
+                    }
+                    if g.interrupted > 0 {
+                        cell.push_str(&format!(" +{}", g.interrupted));
+                    }
+                    cell
+                }
+            };
+            row.push(cell);
+        }
+        let _ = writeln!(out, "| {} |", row.join(" | "));
+    }
+    out.push('\n');
     out
 }
 
@@ -652,6 +686,8 @@ pub(crate) mod tests {
         rs[1].time_cap_s = 120.0;
         rs[2].time_cap_s = 120.0;
         rs[3].time_cap_s = 60.0;
+        rs[0].step_cap = 0;
+        rs[1].step_cap = 0;
         rs[2].step_cap = 5_000_000;
         rs[3].step_cap = 5_000_000;
         let refs: Vec<&TrialRecord> = rs.iter().collect();
@@ -785,6 +821,16 @@ pub(crate) mod tests {
         assert_eq!(r.to_string(), "slice-rrt:learned / hybrid-rrt:simple: the records hold no MuJoCo steps to solution");
         let r = median_ratio(&rs, "slalom", "slice-rrt:learned", "hybrid-rrt:simple", Cost::MujocoSteps).unwrap();
         assert_eq!(r.to_string(), "slice-rrt:learned / hybrid-rrt:simple: censored median MuJoCo steps to solution 200 k / 800 k = 0.250");
+        // The cells table: solved / run, cap hits and interrupted trials, configurations in order.
+        let mut cells = rs.clone();
+        cells[5].exit_reason = ExitReason::StepLimit;
+        let mut cut = trial("dual", "slice-rrt:simple", 3, None);
+        cut.exit_reason = ExitReason::Interrupted;
+        cells.push(cut);
+        let h = headline_markdown(&cells);
+        assert!(h.contains("| scene | `slice-rrt:learned` | `slice-rrt:simple` | `hybrid-rrt:simple` |\n"), "{h}");
+        assert!(h.contains("| `dual` | 2 / 3 | 0 / 3 +1 | 1 / 3 |\n"), "{h}");
+        assert!(h.contains("| `slalom` | 3 / 3 | 3 / 3 | 2 / 3 (1 capped) |\n"), "{h}");
         assert!(summary_markdown(&rs, &[1000]).starts_with("## Headline"));
         // One configuration, or one scene: no headline.
         assert_eq!(headline_markdown(&set("s", "rrt", &[Some(1)])), "");
