@@ -12,6 +12,10 @@ ones, and those whose search reached S steps (or may have: a solved record writt
 With --need-steps, solved records without `first_solution_mj_steps` are dropped too, so that
 the re-run gives every trial its MuJoCo steps to the first solution (the report's steps
 headline). Wall-clock fields are kept as measured: they come from the machine that ran the trial.
+
+IN may already be a study under the step cap S (OUT may be IN): its records that ran under S and
+no time cap are kept as they are, except interrupted ones and, with --need-steps, solved ones
+without `first_solution_mj_steps`.
 """
 import collections, json, sys
 
@@ -29,13 +33,16 @@ def main():
         sys.exit(__doc__)
     cap, src, dst = int(args[0]), args[1], args[2]
     kept, dropped = [], collections.Counter()
-    for line in open(src):
+    with open(src) as f:
+        lines = f.readlines()
+    for line in lines:
         if not line.strip():
             continue
         r = json.loads(line)
+        under_this_cap = r.get("step_cap") == cap and r["time_cap_s"] == 0
         if r["exit_reason"] in ("time_limit", "interrupted"):
             dropped[r["exit_reason"]] += 1
-        elif search_steps(r) >= cap:
+        elif not under_this_cap and search_steps(r) >= cap:
             dropped[f"search reached {cap} steps"] += 1
         elif need_steps and r["solved"] and r.get("first_solution_mj_steps") is None:
             dropped["no steps to the first solution"] += 1
