@@ -255,6 +255,13 @@ impl Group<'_> {
         median(self.trials.iter().map(|r| r.physics_share))
     }
 
+    /// The median rate at which the trials stepped MuJoCo (steps per second of physics time):
+    /// a fingerprint of the machine and its load, the same for every configuration of a scene
+    /// on one machine give or take a third (the contacts differ).
+    pub fn median_physics_rate(&self) -> Option<f64> {
+        median(self.trials.iter().filter(|r| r.physics_time_s > 0.0).map(|r| r.mj_steps as f64 / r.physics_time_s))
+    }
+
     /// Trials that the time cap or the step cap stopped.
     pub fn cap_hits(&self) -> usize {
         self.trials.iter().filter(|r| matches!(r.exit_reason, ExitReason::TimeLimit | ExitReason::StepLimit)).count()
@@ -457,17 +464,45 @@ pub fn headline_markdown(records: &[TrialRecord]) -> String {
         header.extend(others.iter().map(|c| format!("vs `{c}`")));
         let _ = writeln!(out, "| {} |", header.join(" | "));
         let _ = writeln!(out, "| :-- |{}", " --: |".repeat(others.len()));
+        let mut other_machines = Vec::new();
         for scene in scenes(records) {
             let mut row = vec![format!("`{scene}`")];
             for &other in others {
-                row.push(median_ratio(records, &scene, first, other, cost).map(|r| ratio_cell(&r)).unwrap_or_else(|| "—".into()));
+                let mut cell = median_ratio(records, &scene, first, other, cost).map(|r| ratio_cell(&r)).unwrap_or_else(|| "—".into());
+                if let (Cost::Seconds, Some((a, b))) = (cost, physics_rates_apart(records, &scene, first, other)) {
+                    cell.push_str(" †");
+                    other_machines.push(format!("`{scene}` vs `{other}`: {} k against {} k steps/s", sig(a / 1e3, 3), sig(b / 1e3, 3)));
+                }
+                row.push(cell);
             }
             let _ = writeln!(out, "| {} |", row.join(" | "));
         }
         out.push('\n');
+        if !other_machines.is_empty() {
+            let _ = writeln!(
+                out,
+                "† The two configurations' trials stepped MuJoCo at median rates more than {MACHINE_RATE_GAP}x apart, so they ran on different machines \
+                 or under different loads and their wall-clock ratio compares machines as much as planners; the steps table does not. {}.\n",
+                other_machines.join("; ")
+            );
+        }
     }
     out.push_str(&cells_markdown(records, &configurations));
     out
+}
+
+/// How far apart two configurations' median physics rates may be before a wall-clock ratio
+/// between them is flagged: configurations of one scene on one machine stay within 1.35x of
+/// each other in the study, and the two machines it ran on were 2.6-4.5x apart.
+pub const MACHINE_RATE_GAP: f64 = 2.0;
+
+/// The median physics rates of configurations `a` and `b` on `scene` (steps/s), when they are
+/// more than [`MACHINE_RATE_GAP`] apart.
+fn physics_rates_apart(records: &[TrialRecord], scene: &str, a: &str, b: &str) -> Option<(f64, f64)> {
+    let gs = scene_groups(records, scene);
+    let rate = |c: &str| gs.iter().find(|g| g.configuration == c).and_then(Group::median_physics_rate);
+    let (ra, rb) = (rate(a)?, rate(b)?);
+    (ra.max(rb) > MACHINE_RATE_GAP * ra.min(rb)).then_some((ra, rb))
 }
 
 /// The study's state at a glance: per scene and configuration, solved trials of those run,
@@ -636,6 +671,7 @@ pub(crate) mod tests {
         r.exit_reason = if r.solved { ExitReason::Solved } else { ExitReason::Iterations };
         r.iterations = iteration.unwrap_or(10_000);
         r.planning_time_s = r.iterations as f64 / 1000.0;
+        r.physics_time_s = r.planning_time_s;
         r.first_solution_mj_steps = iteration.map(|i| i * 100);
         r.mj_steps = r.iterations * 100;
         r.plan_actions = 5 + trial as u64;
@@ -821,6 +857,18 @@ pub(crate) mod tests {
         assert_eq!(r.to_string(), "slice-rrt:learned / hybrid-rrt:simple: the records hold no MuJoCo steps to solution");
         let r = median_ratio(&rs, "slalom", "slice-rrt:learned", "hybrid-rrt:simple", Cost::MujocoSteps).unwrap();
         assert_eq!(r.to_string(), "slice-rrt:learned / hybrid-rrt:simple: censored median MuJoCo steps to solution 200 k / 800 k = 0.250");
+        // Same physics rates everywhere (100 steps per ms): no machine note. Three times the
+        // rate for one configuration on one scene: its wall-clock cells are flagged, not its steps.
+        assert!(!h.contains('†'), "{h}");
+        let mut faster = rs.clone();
+        for r in faster.iter_mut().filter(|r| r.scene == "slalom" && r.configuration == "hybrid-rrt:simple") {
+            r.physics_time_s = r.mj_steps as f64 / 300_000.0;
+        }
+        let h = headline_markdown(&faster);
+        let steps_table = h.find("MuJoCo steps to solution").unwrap();
+        assert!(h[..steps_table].contains("| `slalom` | 2.00 (2.0x more) | 0.25 (4.0x less) † |"), "{h}");
+        assert!(h[..steps_table].contains("`slalom` vs `hybrid-rrt:simple`: 100 k against 300 k steps/s."), "{h}");
+        assert!(!h[steps_table..].contains('†'), "{h}");
         // The cells table: solved / run, cap hits and interrupted trials, configurations in order.
         let mut cells = rs.clone();
         cells[5].exit_reason = ExitReason::StepLimit;
