@@ -8,7 +8,13 @@ load, and so may everything after the first solution: shortcutting has a wall-cl
 (`shortcut_time_s`), which bounds the plan after shortcutting and the run's total steps and
 propagations. Trials are matched by (scene, configuration, trial); interrupted trials are
 skipped. Caps are not compared: a trial that no cap stopped runs the same under any caps (which
-is how scripts/study_step_cap.py carries records over), and one that a cap stopped differs. Exits 1 when a matched trial differs, with one line per difference.
+is how scripts/study_step_cap.py carries records over). Not compared either: trials the time cap
+stopped in either file (where a wall-clock cap stops depends on the machine), and trials a step
+cap stopped unless both files ran them under the same step cap.
+
+Exits 0 when every compared trial agrees, 1 when one differs (one line per difference) or none
+could be compared, 2 on bad input (a file that cannot be read, a line that is not a record, or
+one trial recorded twice in a file).
 """
 import json, sys
 
@@ -20,26 +26,49 @@ SEARCH_FIELDS = [
 NEWER_FIELDS = ["first_solution_mj_steps", "first_solution_propagations"]
 
 
+def fail(message):
+    print(f"records_diff.py: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
 def trials(path):
     out = {}
-    with open(path) as f:
-        for n, line in enumerate(f, 1):
-            if not line.strip():
-                continue
-            try:
-                r = json.loads(line)
-            except json.JSONDecodeError as e:
-                sys.exit(f"{path}:{n}: not a JSON record: {e}")
-            if r.get("exit_reason") != "interrupted":
-                out[(r["scene"], r["configuration"], r["trial"])] = r
+    try:
+        with open(path) as f:
+            lines = f.readlines()
+    except OSError as e:
+        fail(f"{path}: cannot read: {e.strerror}")
+    for n, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            r = json.loads(line)
+            key = (r["scene"], r["configuration"], r["trial"])
+        except (json.JSONDecodeError, KeyError, TypeError) as e:
+            fail(f"{path}:{n}: not a benchmark record ({type(e).__name__}: {e})")
+        if r.get("exit_reason") == "interrupted":
+            continue
+        if key in out:
+            fail(f"{path}:{n}: {key[0]} {key[1]} trial {key[2]} is recorded twice")
+        out[key] = r
     return out
+
+
+def comparable(ra, rb):
+    if "time_limit" in (ra.get("exit_reason"), rb.get("exit_reason")):
+        return False
+    if "step_limit" in (ra.get("exit_reason"), rb.get("exit_reason")):
+        return ra.get("step_cap") == rb.get("step_cap")
+    return True
 
 
 def main():
     if len(sys.argv) != 3:
-        sys.exit(__doc__)
+        print(__doc__, file=sys.stderr)
+        sys.exit(2)
     a, b = trials(sys.argv[1]), trials(sys.argv[2])
-    common = sorted(a.keys() & b.keys())
+    both = sorted(a.keys() & b.keys())
+    common = [k for k in both if comparable(a[k], b[k])]
     differences, differing = [], set()
     for key in common:
         ra, rb = a[key], b[key]
@@ -52,8 +81,11 @@ def main():
                 differing.add(key)
     for d in differences:
         print(d)
-    print(f"{len(common)} trials in both ({len(a)} and {len(b)} in all): {len(common) - len(differing)} the same, {len(differing)} different")
-    sys.exit(1 if differences else 0)
+    print(
+        f"{len(both)} trials in both ({len(a)} and {len(b)} in all), {len(common)} compared: "
+        f"{len(common) - len(differing)} the same, {len(differing)} different"
+    )
+    sys.exit(1 if differences or not common else 0)
 
 
 main()

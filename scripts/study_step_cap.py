@@ -13,11 +13,12 @@ With --need-steps, solved records without `first_solution_mj_steps` are dropped 
 the re-run gives every trial its MuJoCo steps to the first solution (the report's steps
 headline). Wall-clock fields are kept as measured: they come from the machine that ran the trial.
 
-IN may already be a study under the step cap S (OUT may be IN): its records that ran under S and
-no time cap are kept as they are, except interrupted ones and, with --need-steps, solved ones
-without `first_solution_mj_steps`.
+IN may already be a study under the step cap S (OUT may be IN, which is replaced only once OUT
+is complete; do not run this while a `bench run` appends to IN): its records that ran under S
+and no time cap are kept as they are, except interrupted ones and, with --need-steps, solved ones
+without `first_solution_mj_steps`. A record that another step cap stopped is dropped.
 """
-import collections, json, sys
+import collections, json, os, sys
 
 def search_steps(r):
     """Steps of the search, or an upper bound on them (the whole run's steps, for a solved record
@@ -42,6 +43,8 @@ def main():
         under_this_cap = r.get("step_cap") == cap and r["time_cap_s"] == 0
         if r["exit_reason"] in ("time_limit", "interrupted"):
             dropped[r["exit_reason"]] += 1
+        elif r["exit_reason"] == "step_limit" and not under_this_cap:
+            dropped["another step cap"] += 1
         elif not under_this_cap and search_steps(r) >= cap:
             dropped[f"search reached {cap} steps"] += 1
         elif need_steps and r["solved"] and r.get("first_solution_mj_steps") is None:
@@ -49,9 +52,11 @@ def main():
         else:
             r["time_cap_s"], r["step_cap"] = 0.0, cap
             kept.append(r)
-    with open(dst, "w") as f:
+    partial = dst + ".partial"
+    with open(partial, "w") as f:
         for r in kept:
             f.write(json.dumps(r, separators=(",", ":")) + "\n")
+    os.replace(partial, dst)
     print(f"{dst}: kept {len(kept)} records; dropped " + (", ".join(f"{n} ({why})" for why, n in dropped.items()) or "none"))
 
 main()
