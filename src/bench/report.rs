@@ -255,11 +255,24 @@ impl Group<'_> {
         median(self.trials.iter().map(|r| r.physics_share))
     }
 
-    /// The median rate at which the trials stepped MuJoCo (steps per second of physics time):
-    /// a fingerprint of the machine and its load, the same for every configuration of a scene
-    /// on one machine give or take a third (the contacts differ).
+    /// The rates at which the trials stepped MuJoCo (steps per second of physics time), sorted:
+    /// a fingerprint of the machine and its load.
+    fn physics_rates(&self) -> Vec<f64> {
+        let mut rates: Vec<f64> = self.trials.iter().filter(|r| r.physics_time_s > 0.0 && r.mj_steps > 0).map(|r| r.mj_steps as f64 / r.physics_time_s).collect();
+        rates.sort_by(f64::total_cmp);
+        rates
+    }
+
+    /// The median of [`Self::physics_rates`].
     pub fn median_physics_rate(&self) -> Option<f64> {
-        median(self.trials.iter().filter(|r| r.physics_time_s > 0.0).map(|r| r.mj_steps as f64 / r.physics_time_s))
+        median(self.physics_rates())
+    }
+
+    /// The lower and upper quartiles of [`Self::physics_rates`] (nearest rank).
+    pub fn physics_rate_quartiles(&self) -> Option<(f64, f64)> {
+        let rates = self.physics_rates();
+        let last = rates.len().checked_sub(1)?;
+        Some((rates[last / 4], rates[3 * last / 4]))
     }
 
     /// Trials that the time cap or the step cap stopped.
@@ -436,7 +449,8 @@ fn ratio_cell(r: &MedianRatio) -> String {
 
 /// The study's headline: per scene, the censored median time to solution of the first
 /// configuration (in [`CONFIGURATION_ORDER`]) over that of every other one, and the same for
-/// MuJoCo steps, as two tables. Empty when the records hold fewer than two configurations.
+/// MuJoCo steps, as two tables (wall-clock ratios that compare machines marked †), then the
+/// solved / run trials of every cell. Empty when the records hold fewer than two configurations.
 pub fn headline_markdown(records: &[TrialRecord]) -> String {
     let all = groups(records);
     let mut configurations: Vec<&str> = all.iter().map(|g| g.configuration.as_str()).collect();
@@ -468,10 +482,12 @@ pub fn headline_markdown(records: &[TrialRecord]) -> String {
         for scene in scenes(records) {
             let mut row = vec![format!("`{scene}`")];
             for &other in others {
-                let mut cell = median_ratio(records, &scene, first, other, cost).map(|r| ratio_cell(&r)).unwrap_or_else(|| "—".into());
-                if let (Cost::Seconds, Some((a, b))) = (cost, physics_rates_apart(records, &scene, first, other)) {
+                let ratio = median_ratio(records, &scene, first, other, cost);
+                let mut cell = ratio.as_ref().map(ratio_cell).unwrap_or_else(|| "—".into());
+                let has_ratio = ratio.is_some_and(|r| r.available && (r.ratio.is_some() || r.ratio_below.is_some()));
+                if let (Cost::Seconds, true, Some(why)) = (cost, has_ratio, machines_apart(records, &scene, first, other)) {
                     cell.push_str(" †");
-                    other_machines.push(format!("`{scene}` vs `{other}`: {} k against {} k steps/s", sig(a / 1e3, 3), sig(b / 1e3, 3)));
+                    other_machines.push(format!("`{scene}` vs `{other}`: {why}"));
                 }
                 row.push(cell);
             }
@@ -481,8 +497,9 @@ pub fn headline_markdown(records: &[TrialRecord]) -> String {
         if !other_machines.is_empty() {
             let _ = writeln!(
                 out,
-                "† The two configurations' trials stepped MuJoCo at median rates more than {MACHINE_RATE_GAP}x apart, so they ran on different machines \
-                 or under different loads and their wall-clock ratio compares machines as much as planners; the steps table does not. {}.\n",
+                "† The trials behind this ratio stepped MuJoCo at rates more than {MACHINE_RATE_GAP}x apart (between the two configurations' medians, \
+                 or between the quartiles of one configuration's own trials), so they ran on different machines or under different loads, \
+                 and the wall-clock ratio compares machines as much as planners; the steps table does not. {}.\n",
                 other_machines.join("; ")
             );
         }
@@ -491,18 +508,31 @@ pub fn headline_markdown(records: &[TrialRecord]) -> String {
     out
 }
 
-/// How far apart two configurations' median physics rates may be before a wall-clock ratio
-/// between them is flagged: configurations of one scene on one machine stay within 1.35x of
-/// each other in the study, and the two machines it ran on were 2.6-4.5x apart.
+/// How far apart physics rates may be before a wall-clock ratio is flagged: in the study, the
+/// configurations of one scene on one machine have median rates within 1.5x of each other and
+/// quartiles within 1.5x of each other, and the two machines it ran on were 2.6-4.5x apart.
 pub const MACHINE_RATE_GAP: f64 = 2.0;
 
-/// The median physics rates of configurations `a` and `b` on `scene` (steps/s), when they are
-/// more than [`MACHINE_RATE_GAP`] apart.
-fn physics_rates_apart(records: &[TrialRecord], scene: &str, a: &str, b: &str) -> Option<(f64, f64)> {
+/// Why a wall-clock ratio between configurations `a` and `b` on `scene` compares machines:
+/// their median physics rates are more than [`MACHINE_RATE_GAP`] apart, or the quartiles of
+/// one's own rates are (its trials ran on more than one machine). `None` when neither holds.
+fn machines_apart(records: &[TrialRecord], scene: &str, a: &str, b: &str) -> Option<String> {
     let gs = scene_groups(records, scene);
-    let rate = |c: &str| gs.iter().find(|g| g.configuration == c).and_then(Group::median_physics_rate);
-    let (ra, rb) = (rate(a)?, rate(b)?);
-    (ra.max(rb) > MACHINE_RATE_GAP * ra.min(rb)).then_some((ra, rb))
+    let group = |c: &str| gs.iter().find(|g| g.configuration == c);
+    let (ga, gb) = (group(a)?, group(b)?);
+    let apart = |x: f64, y: f64| x.max(y) > MACHINE_RATE_GAP * x.min(y);
+    let k = |v: f64| format!("{} k", sig(v / 1e3, 3));
+    if let (Some(ra), Some(rb)) = (ga.median_physics_rate(), gb.median_physics_rate()) {
+        if apart(ra, rb) {
+            return Some(format!("median {} against {} steps/s", k(ra), k(rb)));
+        }
+    }
+    // Bound before returning: a tail expression's temporaries would outlive `gs`.
+    let mixed = [ga, gb].into_iter().find_map(|g| {
+        let (q1, q3) = g.physics_rate_quartiles()?;
+        apart(q1, q3).then(|| format!("`{}`'s own trials from {} to {} steps/s (quartiles)", g.configuration, k(q1), k(q3)))
+    });
+    mixed
 }
 
 /// The study's state at a glance: per scene and configuration, solved trials of those run,
@@ -859,7 +889,7 @@ pub(crate) mod tests {
         assert_eq!(r.to_string(), "slice-rrt:learned / hybrid-rrt:simple: censored median MuJoCo steps to solution 200 k / 800 k = 0.250");
         // Same physics rates everywhere (100 steps per ms): no machine note. Three times the
         // rate for one configuration on one scene: its wall-clock cells are flagged, not its steps.
-        assert!(!h.contains('†'), "{h}");
+        assert!(!headline_markdown(&rs).contains('†'));
         let mut faster = rs.clone();
         for r in faster.iter_mut().filter(|r| r.scene == "slalom" && r.configuration == "hybrid-rrt:simple") {
             r.physics_time_s = r.mj_steps as f64 / 300_000.0;
@@ -867,8 +897,18 @@ pub(crate) mod tests {
         let h = headline_markdown(&faster);
         let steps_table = h.find("MuJoCo steps to solution").unwrap();
         assert!(h[..steps_table].contains("| `slalom` | 2.00 (2.0x more) | 0.25 (4.0x less) † |"), "{h}");
-        assert!(h[..steps_table].contains("`slalom` vs `hybrid-rrt:simple`: 100 k against 300 k steps/s."), "{h}");
+        assert!(h[..steps_table].contains("`slalom` vs `hybrid-rrt:simple`: median 100 k against 300 k steps/s."), "{h}");
         assert!(!h[steps_table..].contains('†'), "{h}");
+        // One configuration whose own trials ran at two rates: flagged by its quartiles, though
+        // its median stays close to the other's.
+        let mut mixed = rs.clone();
+        let slalom_simple = mixed.iter_mut().filter(|r| r.scene == "slalom" && r.configuration == "slice-rrt:simple");
+        for r in slalom_simple.take(1) {
+            r.physics_time_s = r.mj_steps as f64 / 30_000.0;
+        }
+        let h = headline_markdown(&mixed);
+        assert!(h.contains("| `slalom` | 2.00 (2.0x more) † | 0.25 (4.0x less) |"), "{h}");
+        assert!(h.contains("`slalom` vs `slice-rrt:simple`: `slice-rrt:simple`'s own trials from 30.0 k to 100 k steps/s (quartiles)."), "{h}");
         // The cells table: solved / run, cap hits and interrupted trials, configurations in order.
         let mut cells = rs.clone();
         cells[5].exit_reason = ExitReason::StepLimit;

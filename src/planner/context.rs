@@ -338,6 +338,7 @@ mod tests {
         for r in StopReason::ALL {
             assert_eq!(serde_json::to_value(r).unwrap(), r.name());
             assert_eq!(StopReason::from_name(r.name()), Some(r));
+            assert_eq!(serde_json::from_value::<StopReason>(serde_json::Value::from(r.name())).unwrap(), r);
         }
         assert_eq!(StopReason::from_name("timeout"), None);
     }
