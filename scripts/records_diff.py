@@ -24,6 +24,8 @@ SEARCH_FIELDS = [
 ]
 # Present only in records written after they were introduced: compared when both have them.
 NEWER_FIELDS = ["first_solution_mj_steps", "first_solution_propagations"]
+# What nudge reads a missing field as (its serde default).
+DEFAULTS = {"physics": ""}
 
 
 def fail(message):
@@ -76,8 +78,9 @@ def main():
         fields = SEARCH_FIELDS + (["iterations", "propagations", "mj_steps"] if not ra["solved"] else ["iterations"])
         fields += [f for f in NEWER_FIELDS if ra.get(f) is not None and rb.get(f) is not None]
         for f in fields:
-            if ra.get(f) != rb.get(f):
-                differences.append(f"{key[0]} {key[1]} trial {key[2]}: {f} {ra.get(f)!r} against {rb.get(f)!r}")
+            va, vb = ra.get(f, DEFAULTS.get(f)), rb.get(f, DEFAULTS.get(f))
+            if va != vb:
+                differences.append(f"{key[0]} {key[1]} trial {key[2]}: {f} {va!r} against {vb!r}")
                 differing.add(key)
     for d in differences:
         print(d)
