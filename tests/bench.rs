@@ -2,7 +2,8 @@
 //! cap, simple guidance, so no model is needed): records do not depend on the thread count,
 //! `--resume` and `--shard` + `merge` give the same records and summary as one run, Ctrl-C
 //! keeps the finished trials and `--resume` re-runs the interrupted ones, the OMPL log parses,
-//! and bad input exits 2 with one line naming what is wrong.
+//! the study's scripts (`records_diff.py`, `study_step_cap.py`) read real records, and bad
+//! input exits 2 with one line naming what is wrong.
 //!
 //! Records are compared without their wall-clock fields (`*_s` except the `time_cap_s`
 //! setting, and `physics_share`), as sets sorted by (scene, configuration, trial). One
@@ -376,6 +377,46 @@ fn the_reports_csv_reads_back_to_the_same_records_bit_for_bit() {
     let mut want = r.raw.clone();
     want.sort_by_key(key);
     assert_eq!(lines(&back), want, "timing included");
+}
+
+/// Runs one of the study's Python scripts (standard library only) from the repository root.
+fn script(name: &str, args: &[&str]) -> Out {
+    let mut all = vec![repo().join("scripts").join(name).display().to_string()];
+    all.extend(args.iter().map(|a| a.to_string()));
+    output(Command::new("python3").current_dir(repo()).args(&all).output().expect("python3 runs"), &all)
+}
+
+#[test]
+fn the_study_scripts_read_real_records() {
+    let r = reference();
+    let t = TempDir::new("scripts");
+    let file = r.file.display().to_string();
+    let n = r.raw.len();
+    let same = script("records_diff.py", &[&file, &file]);
+    assert_eq!(same.code, 0, "{same:?}");
+    assert!(same.stdout.contains(&format!("{n} compared: {n} the same, 0 different")), "{same:?}");
+    // A step cap far above every trial's steps keeps every record, with only its caps changed.
+    let capped = t.join("capped.jsonl");
+    let carried = script("study_step_cap.py", &["1000000000", &file, &capped.display().to_string()]);
+    assert_eq!(carried.code, 0, "{carried:?}");
+    assert!(carried.stdout.contains(&format!("kept {n} records; dropped none")), "{carried:?}");
+    assert!(lines(&capped).iter().all(|x| x["step_cap"] == 1_000_000_000u64 && x["time_cap_s"] == 0.0));
+    let after = script("records_diff.py", &[&file, &capped.display().to_string()]);
+    assert_eq!(after.code, 0, "{after:?}");
+    // One search field changed in one trial: named, exit 1.
+    let mut changed = r.raw.clone();
+    let nodes = changed[0]["nodes"].as_u64().unwrap();
+    changed[0]["nodes"] = Value::from(nodes + 1);
+    let other = t.join("changed.jsonl");
+    std::fs::write(&other, changed.iter().map(|x| format!("{x}\n")).collect::<String>()).unwrap();
+    let differs = script("records_diff.py", &[&file, &other.display().to_string()]);
+    assert_eq!(differs.code, 1, "{differs:?}");
+    let (scene, configuration, trial) = key(&changed[0]);
+    assert!(differs.stdout.contains(&format!("{scene} {configuration} trial {trial}: nodes {nodes} against {}", nodes + 1)), "{differs:?}");
+    assert!(differs.stdout.contains(&format!("{} the same, 1 different", n - 1)), "{differs:?}");
+    // The same trial twice in one file is bad input.
+    std::fs::write(&other, format!("{}\n{}\n", changed[0], changed[0])).unwrap();
+    assert_eq!(script("records_diff.py", &[&file, &other.display().to_string()]).code, 2);
 }
 
 // ---------------------------------------------------------------------------------------------
