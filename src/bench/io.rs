@@ -307,7 +307,7 @@ fn record_from_row(row: &BTreeMap<&str, &str>) -> Result<TrialRecord, String> {
         guidance_time_s: parse_field(row, "guidance_time_s")?,
         physics_share: parse_field(row, "physics_share")?,
         exit_reason: ExitReason::from_name(exit)
-            .ok_or_else(|| format!("exit_reason = '{exit}': expected solved, iterations, time_limit, step_limit or interrupted"))?,
+            .ok_or_else(|| format!("exit_reason = '{exit}': expected one of {}", ExitReason::ALL.map(ExitReason::name).join(", ")))?,
         physics: row.get("physics").map(|v| v.to_string()).unwrap_or_default(),
     })
 }

@@ -485,7 +485,7 @@ pub fn headline_markdown(records: &[TrialRecord]) -> String {
                 let ratio = median_ratio(records, &scene, first, other, cost);
                 let mut cell = ratio.as_ref().map(ratio_cell).unwrap_or_else(|| "—".into());
                 let has_ratio = ratio.is_some_and(|r| r.available && (r.ratio.is_some() || r.ratio_below.is_some()));
-                if let (Cost::Seconds, true, Some(why)) = (cost, has_ratio, machines_apart(records, &scene, first, other)) {
+                if let (Cost::Seconds, true, Some(why)) = (cost, has_ratio, machines_apart(&all, &scene, first, other)) {
                     cell.push_str(" †");
                     other_machines.push(format!("`{scene}` vs `{other}`: {why}"));
                 }
@@ -504,7 +504,7 @@ pub fn headline_markdown(records: &[TrialRecord]) -> String {
             );
         }
     }
-    out.push_str(&cells_markdown(records, &configurations));
+    out.push_str(&cells_markdown(&all, &scenes(records), &configurations));
     out
 }
 
@@ -516,9 +516,8 @@ pub const MACHINE_RATE_GAP: f64 = 2.0;
 /// Why a wall-clock ratio between configurations `a` and `b` on `scene` compares machines:
 /// their median physics rates are more than [`MACHINE_RATE_GAP`] apart, or the quartiles of
 /// one's own rates are (its trials ran on more than one machine). `None` when neither holds.
-fn machines_apart(records: &[TrialRecord], scene: &str, a: &str, b: &str) -> Option<String> {
-    let gs = scene_groups(records, scene);
-    let group = |c: &str| gs.iter().find(|g| g.configuration == c);
+fn machines_apart(all: &[Group], scene: &str, a: &str, b: &str) -> Option<String> {
+    let group = |c: &str| all.iter().find(|g| g.scene == scene && g.configuration == c);
     let (ga, gb) = (group(a)?, group(b)?);
     let apart = |x: f64, y: f64| x.max(y) > MACHINE_RATE_GAP * x.min(y);
     let k = |v: f64| format!("{} k", sig(v / 1e3, 3));
@@ -527,27 +526,24 @@ fn machines_apart(records: &[TrialRecord], scene: &str, a: &str, b: &str) -> Opt
             return Some(format!("median {} against {} steps/s", k(ra), k(rb)));
         }
     }
-    // Bound before returning: a tail expression's temporaries would outlive `gs`.
-    let mixed = [ga, gb].into_iter().find_map(|g| {
+    [ga, gb].into_iter().find_map(|g| {
         let (q1, q3) = g.physics_rate_quartiles()?;
         apart(q1, q3).then(|| format!("`{}`'s own trials from {} to {} steps/s (quartiles)", g.configuration, k(q1), k(q3)))
-    });
-    mixed
+    })
 }
 
 /// The study's state at a glance: per scene and configuration, solved trials of those run,
 /// with the cap hits and the interrupted trials (left out of every statistic).
-fn cells_markdown(records: &[TrialRecord], configurations: &[&str]) -> String {
-    let all = groups(records);
+fn cells_markdown(all: &[Group], scenes: &[String], configurations: &[&str]) -> String {
     let mut out = String::from("Trials per cell: solved / run (cap hits, `+k` interrupted and left out):\n\n");
     let mut header = vec!["scene".to_string()];
     header.extend(configurations.iter().map(|c| format!("`{c}`")));
     let _ = writeln!(out, "| {} |", header.join(" | "));
     let _ = writeln!(out, "| :-- |{}", " --: |".repeat(configurations.len()));
-    for scene in scenes(records) {
+    for scene in scenes {
         let mut row = vec![format!("`{scene}`")];
         for &configuration in configurations {
-            let cell = match all.iter().find(|g| g.scene == scene && g.configuration == configuration) {
+            let cell = match all.iter().find(|g| &g.scene == scene && g.configuration == configuration) {
                 None => "—".to_string(),
                 Some(g) => {
                     let mut cell = format!("{} / {}", g.solved(), g.n());
