@@ -57,10 +57,13 @@ fn same_seed_gives_the_same_plan() {
         assert_eq!(plan("scenes/push_one.xml", algorithm, 7, &b, &["--iterations", "1500"]).status.code(), Some(0));
         assert_eq!(without_wall_clock(read_json(&a)), without_wall_clock(read_json(&b)), "{algorithm}");
     }
-    // A different seed explores differently.
-    let c = dir.join("c.json");
-    assert_eq!(plan("scenes/push_one.xml", "slice-rrt", 8, &c, &["--iterations", "1500"]).status.code(), Some(0));
-    assert_ne!(without_wall_clock(read_json(&dir.join("slice-rrt-a.json")))["actions"], without_wall_clock(read_json(&c))["actions"]);
+    // A different seed explores differently (compared before shortcutting, which may turn
+    // two searches' solutions into the same short plan).
+    let (c, d) = (dir.join("c.json"), dir.join("d.json"));
+    let raw = ["--iterations", "1500", "--param", "shortcutters=none"];
+    assert_eq!(plan("scenes/push_one.xml", "slice-rrt", 7, &c, &raw).status.code(), Some(0));
+    assert_eq!(plan("scenes/push_one.xml", "slice-rrt", 8, &d, &raw).status.code(), Some(0));
+    assert_ne!(read_json(&c)["actions"], read_json(&d)["actions"]);
 }
 
 #[test]

@@ -70,11 +70,8 @@ pub fn planner_params(config: Option<&PathBuf>, params: &[String], budget: Budge
     };
     for p in params {
         let (k, v) = p.split_once('=').ok_or_else(|| nudge::Error::Usage(format!("--param '{p}': expected KEY=VALUE")))?;
-        let value: toml::Value = format!("v = {}", v.trim())
-            .parse::<toml::Table>()
-            .ok()
-            .and_then(|mut t| t.remove("v"))
-            .ok_or_else(|| nudge::Error::Usage(format!("--param '{p}': '{v}' is not a number or boolean")))?;
+        // A number or boolean as TOML reads it; anything else is a string (`shortcutters=steer,naive`).
+        let value: toml::Value = format!("v = {}", v.trim()).parse::<toml::Table>().ok().and_then(|mut t| t.remove("v")).unwrap_or_else(|| toml::Value::String(v.trim().to_string()));
         table.insert(k.trim().to_string(), value);
     }
     // TOML integers are i64; a larger count is no different from i64::MAX in practice.

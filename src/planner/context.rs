@@ -76,6 +76,8 @@ pub struct Search<'a> {
     pub solution: Option<usize>,
     best: (f64, usize),
     stop: &'a AtomicBool,
+    /// A step counter value at which the loop stops (anytime improvement's re-searches).
+    step_cap_until: Option<u64>,
     started: Instant,
 }
 
@@ -99,8 +101,39 @@ impl<'a> Search<'a> {
             solution,
             best,
             stop,
+            step_cap_until: None,
             started: Instant::now(),
         }
+    }
+
+    /// Whether Ctrl-C asked the run to stop.
+    pub fn interrupted(&self) -> bool {
+        self.stop.load(Ordering::Relaxed)
+    }
+
+    /// Takes the tree (with its solution and closest node) out, for [`Search::restore_tree`].
+    pub fn take_tree(&mut self) -> (Tree, Option<usize>, (f64, usize)) {
+        let root = self.tree.nodes[0].state.clone();
+        let fresh = Tree::new(root, MOVED_TOLERANCE, self.params.object_yaw_weight, self.params.robot_yaw_weight);
+        (std::mem::replace(&mut self.tree, fresh), self.solution, self.best)
+    }
+
+    pub fn restore_tree(&mut self, (tree, solution, best): (Tree, Option<usize>, (f64, usize))) {
+        self.tree = tree;
+        self.solution = solution;
+        self.best = best;
+        self.step_cap_until = None;
+    }
+
+    /// A fresh search from the start state with its own random stream, stopping when the step
+    /// counter reaches `until_steps` (anytime improvement). Statistics keep accumulating.
+    pub fn restart(&mut self, seed: u64, until_steps: u64) {
+        let root = self.tree.nodes[0].state.clone();
+        self.best = (self.scene.goal_distance(&root.objects), 0);
+        self.solution = self.scene.is_goal(&root.objects).then_some(0);
+        self.tree = Tree::new(root, MOVED_TOLERANCE, self.params.object_yaw_weight, self.params.robot_yaw_weight);
+        self.rng = ChaCha8Rng::seed_from_u64(seed);
+        self.step_cap_until = Some(until_steps);
     }
 
     pub fn timestep(&self) -> f64 {
@@ -118,6 +151,8 @@ impl<'a> Search<'a> {
         } else if self.params.time_limit_s > 0.0 && self.started.elapsed().as_secs_f64() > self.params.time_limit_s {
             Some(StopReason::TimeLimit)
         } else if self.params.step_limit > 0 && self.sim.counters.mj_steps >= self.params.step_limit {
+            Some(StopReason::StepLimit)
+        } else if self.step_cap_until.is_some_and(|s| self.sim.counters.mj_steps >= s) {
             Some(StopReason::StepLimit)
         } else {
             None

@@ -5,24 +5,14 @@
 //! simulated); every candidate is propagated as a black box and the one ending closest to the
 //! sampled composite state is kept.
 
-use super::context::{Progress, Search};
+use super::context::Search;
 use super::tree::{composite_distance, EdgeStep};
 use crate::guidance::simple::standard_normal;
 use crate::guidance::Command;
 use crate::plan::ActionKind;
 use rand::Rng;
 
-pub fn run(search: &mut Search, progress: &mut dyn Progress, primitive_probability: f64) {
-    let mut j = 0;
-    while !search.should_stop(j) {
-        iteration(search, primitive_probability);
-        search.found_at(j);
-        search.report(j, progress);
-        j += 1;
-    }
-}
-
-fn iteration(search: &mut Search, primitive_probability: f64) {
+pub fn iteration(search: &mut Search, primitive_probability: f64) {
     let robot_sample = search.uniform_robot_pose();
     let objects_sample = search.sample_arrangement();
     let t0 = std::time::Instant::now();

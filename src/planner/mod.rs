@@ -1,5 +1,6 @@
 //! The planners: slice-based RRT (Algorithm 1 of the paper) and its two baselines, over one
-//! shared search context (propagator, guidance, statistics), plus shortcutting.
+//! shared search context (propagator, guidance, statistics); then shortcutting and, on request,
+//! anytime improvement.
 
 mod context;
 mod hybrid_rrt;
@@ -14,6 +15,7 @@ pub use params::{Algorithm, PlannerParams};
 
 use crate::physics::MujocoPropagator;
 use serde::Serialize;
+use shortcut::{is_improvement, motion_steps, ShortcutStats};
 use std::sync::atomic::AtomicBool;
 use tree::EdgeStep;
 
@@ -37,12 +39,23 @@ pub struct Stats {
     pub slices: usize,
     pub best_goal_distance: f64,
     pub stop_reason: StopReason,
+    /// The first solution as the search found it: actions and motion time (s).
     pub plan_actions_before_shortcut: usize,
     pub plan_duration_before_shortcut: f64,
+    /// The plan written: actions and motion time (s), after shortcutting and improvement.
     pub plan_actions: usize,
     pub plan_duration: f64,
+    /// Shortcut candidates tried and accepted, over all shortcutters.
     pub shortcut_attempts: u32,
     pub shortcuts_accepted: u32,
+    /// Shortcutting in detail: budget, steps spent, per-shortcutter counts, safety cap.
+    pub shortcut: ShortcutStats,
+    /// Anytime improvement: MuJoCo steps spent, re-searches started, solutions they found, and
+    /// how many of those (after shortcutting) replaced the plan.
+    pub improve_mj_steps: u64,
+    pub improve_searches: u32,
+    pub improve_solutions: u32,
+    pub improve_accepted: u32,
     pub planning_time_s: f64,
     pub physics_time_s: f64,
     /// `generator_time_s + policy_time_s`.
@@ -58,7 +71,9 @@ pub struct Stats {
     /// Policy queries (one action each).
     pub policy_queries: u64,
     pub tree_time_s: f64,
+    /// Wall-clock of shortcutting and of improvement (improvement's shortcutting included there).
     pub shortcut_time_s: f64,
+    pub improve_time_s: f64,
 }
 
 /// A planner's answer: the actions to the goal, or to the node closest to it (approximate).
@@ -68,7 +83,28 @@ pub struct PlanResult {
     pub stats: Stats,
 }
 
-/// Runs `algorithm` from the scene's start state, then shortcuts a solution.
+/// Runs the search loop of `algorithm` until a solution, a budget, or Ctrl-C.
+fn search_loop(algorithm: Algorithm, search: &mut Search, progress: &mut dyn Progress) {
+    let mut j = 0;
+    while !search.should_stop(j) {
+        match algorithm {
+            Algorithm::SliceRrt => slice_rrt::iteration(search),
+            Algorithm::HybridRrt => hybrid_rrt::iteration(search, search.params.primitive_probability),
+            Algorithm::Rrt => rrt::iteration(search),
+        }
+        search.found_at(j);
+        search.report(j, progress);
+        j += 1;
+    }
+}
+
+/// The shortcut budget after a search that took `search_steps` MuJoCo steps to its solution.
+fn shortcut_budget(params: &PlannerParams, search_steps: u64) -> u64 {
+    ((search_steps as f64 * params.shortcut_step_ratio) as u64).min(params.shortcut_max_steps)
+}
+
+/// Runs `algorithm` from the scene's start state, shortcuts a solution and, with
+/// `improve_steps`, keeps searching anew for cheaper plans within that budget.
 pub fn plan<'a>(
     algorithm: Algorithm,
     sim: &'a mut MujocoPropagator,
@@ -80,25 +116,91 @@ pub fn plan<'a>(
 ) -> PlanResult {
     let started = std::time::Instant::now();
     let mut search = Search::new(sim, guidance, params, seed, stop);
-    match algorithm {
-        Algorithm::SliceRrt => slice_rrt::run(&mut search, progress),
-        Algorithm::HybridRrt => hybrid_rrt::run(&mut search, progress, params.primitive_probability),
-        Algorithm::Rrt => rrt::run(&mut search, progress),
-    }
+    search_loop(algorithm, &mut search, progress);
     let (solved, node) = search.result_node();
     let mut actions = search.tree.path_to(node);
-    let duration = |a: &[EdgeStep], dt: f64| a.iter().map(|s| (s.action.push_steps + s.settle_steps) as f64 * dt).sum::<f64>();
     let dt = search.timestep();
+    let seconds = |a: &[EdgeStep]| motion_steps(a) as f64 * dt;
     search.stats.plan_actions_before_shortcut = actions.len();
-    search.stats.plan_duration_before_shortcut = duration(&actions, dt);
+    search.stats.plan_duration_before_shortcut = seconds(&actions);
+    let start = search.tree.nodes[0].state.clone();
     if solved {
         let t = std::time::Instant::now();
-        actions = shortcut::shortcut(&mut search, actions, progress);
+        let budget = shortcut_budget(params, search.stats.first_solution_mj_steps.unwrap_or(0));
+        let mut sc = std::mem::take(&mut search.stats.shortcut);
+        actions = shortcut::shortcut(&mut search, &start, actions, budget, &mut sc, progress);
+        search.stats.shortcut = sc;
         search.stats.shortcut_time_s = t.elapsed().as_secs_f64();
+        if params.improve_steps > 0 {
+            let t = std::time::Instant::now();
+            actions = improve(algorithm, &mut search, &start, actions, seed, progress);
+            search.stats.improve_time_s = t.elapsed().as_secs_f64();
+        }
     }
+    search.stats.shortcut_attempts = search.stats.shortcut.attempts.iter().map(|(_, n)| n).sum();
+    search.stats.shortcuts_accepted = search.stats.shortcut.accepted.iter().map(|(_, n)| n).sum();
     search.stats.plan_actions = actions.len();
-    search.stats.plan_duration = duration(&actions, dt);
+    search.stats.plan_duration = seconds(&actions);
     search.stats.planning_time_s = started.elapsed().as_secs_f64();
     search.finish_stats();
     PlanResult { solved, actions, stats: search.stats }
+}
+
+/// The seed of re-search `round` (1, 2, ...): a SplitMix64 mix of the plan's seed and the round, so
+/// that rounds are independent streams and the same seed gives the same rounds.
+fn improve_seed(seed: u64, round: u64) -> u64 {
+    let mut z = seed ^ round.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Anytime improvement: independent re-searches (seeds derived from the plan's seed and the
+/// round), each solution shortcut and kept when it is an improvement on the best plan so far,
+/// until `improve_steps` MuJoCo steps are spent or Ctrl-C. A fresh tree each round gives
+/// routes the first tree would not (RRT trees are not rewired, so a grown tree's later
+/// solutions mostly extend its first one).
+fn improve(algorithm: Algorithm, search: &mut Search, start: &crate::physics::RestState, mut best: Vec<EdgeStep>, seed: u64, progress: &mut dyn Progress) -> Vec<EdgeStep> {
+    let params = search.params;
+    let steps0 = search.sim.counters.mj_steps;
+    let until = steps0.saturating_add(params.improve_steps);
+    // The first search's tree and statistics are what the plan's stats describe.
+    let (iterations, stop_reason) = (search.stats.iterations, search.stats.stop_reason);
+    let first = search.take_tree();
+    let mut round: u64 = 0;
+    while search.sim.counters.mj_steps < until && !search.interrupted() {
+        round += 1;
+        search.stats.improve_searches += 1;
+        let steps_before = search.sim.counters.mj_steps;
+        search.restart(improve_seed(seed, round), until);
+        search_loop(algorithm, search, &mut Silent);
+        let (solved, node) = search.result_node();
+        if !solved {
+            // A re-search that spent nothing, or ran into the run's own time or step limit,
+            // ends improvement (the next would end the same way at once).
+            let ended = matches!(search.stats.stop_reason, StopReason::TimeLimit | StopReason::Interrupted);
+            if ended || search.sim.counters.mj_steps == steps_before || (params.step_limit > 0 && search.sim.counters.mj_steps >= params.step_limit) {
+                break;
+            }
+            continue;
+        }
+        search.stats.improve_solutions += 1;
+        let path = search.tree.path_to(node);
+        let spent = search.sim.counters.mj_steps - steps_before;
+        let budget = shortcut_budget(params, spent).min(until.saturating_sub(search.sim.counters.mj_steps));
+        let mut sc = std::mem::take(&mut search.stats.shortcut);
+        let candidate = shortcut::shortcut(search, start, path, budget, &mut sc, progress);
+        search.stats.shortcut = sc;
+        if is_improvement(&candidate, &best, params.plan_cost) {
+            search.stats.improve_accepted += 1;
+            let dt = search.timestep();
+            progress.message(&format!("improvement (re-search {round}): {} -> {} actions, {:.1} -> {:.1} s", best.len(), candidate.len(), motion_steps(&best) as f64 * dt, motion_steps(&candidate) as f64 * dt));
+            best = candidate;
+        }
+    }
+    search.restore_tree(first);
+    search.stats.iterations = iterations;
+    search.stats.stop_reason = stop_reason;
+    search.stats.improve_mj_steps = search.sim.counters.mj_steps - steps0;
+    best
 }

@@ -75,10 +75,29 @@ pub struct PlannerParams {
     pub object_yaw_weight: f64,
     /// Weight of the robot in composite-state distances (hybrid-rrt, rrt).
     pub robot_weight: f64,
-    /// Shortcutting: wall-clock bound, seconds, and attempt bound (the attempt bound keeps
-    /// results deterministic when it binds first).
-    pub shortcut_time_s: f64,
+    /// The shortcutters to run, in order, as a comma-separated list of `carry`, `steer`,
+    /// `oracle` and `naive` (`none` for no shortcutting); see `planner::shortcut`.
+    pub shortcutters: String,
+    /// What "cheaper" means for shortcutting and improvement: `time` (the robot's motion time,
+    /// push and settle) or `actions` (the action count). A plan never gets longer in either.
+    pub plan_cost: super::shortcut::PlanCost,
+    /// Shortcutting's budget of MuJoCo steps, as a multiple of the steps the search took to its
+    /// solution, and at most `shortcut_max_steps`. A step budget binds at the same point on
+    /// every machine, so the same seed gives the same plan.
+    pub shortcut_step_ratio: f64,
+    pub shortcut_max_steps: u64,
+    /// The naive shortcutter's most candidates per pass.
     pub shortcut_attempts: u32,
+    /// Two states of a plan count as the same for the rest of it when the robot and every
+    /// object are within this distance (m) and yaw (rad) (the jump shortcutters' test).
+    pub shortcut_tolerance: f64,
+    pub shortcut_yaw_tolerance: f64,
+    /// Wall-clock safety cap on shortcutting, seconds (0 = none). It should never bind; when it
+    /// does, `stats.shortcut.wall_cap_hit` says so and the plan depends on the machine.
+    pub shortcut_time_s: f64,
+    /// Anytime improvement: MuJoCo steps to spend after the first solution on fresh searches
+    /// for cheaper plans (0 = off). The best plan so far is kept, also on Ctrl-C.
+    pub improve_steps: u64,
 }
 
 impl Default for PlannerParams {
@@ -101,8 +120,15 @@ impl Default for PlannerParams {
             robot_yaw_weight: 0.1,
             object_yaw_weight: 0.02,
             robot_weight: 0.3,
-            shortcut_time_s: 10.0,
+            shortcutters: "carry,steer,oracle,naive".into(),
+            plan_cost: super::shortcut::PlanCost::Time,
+            shortcut_step_ratio: 1.0,
+            shortcut_max_steps: 5_000_000,
             shortcut_attempts: 100,
+            shortcut_tolerance: 0.05,
+            shortcut_yaw_tolerance: 0.3,
+            shortcut_time_s: 120.0,
+            improve_steps: 0,
         }
     }
 }
@@ -149,10 +175,17 @@ impl PlannerParams {
             ("object_yaw_weight", self.object_yaw_weight),
             ("robot_weight", self.robot_weight),
             ("shortcut_time_s", self.shortcut_time_s),
+            ("shortcut_step_ratio", self.shortcut_step_ratio),
+            ("shortcut_tolerance", self.shortcut_tolerance),
+            ("shortcut_yaw_tolerance", self.shortcut_yaw_tolerance),
         ] {
             if !(x.is_finite() && x >= 0.0) {
                 return Err(format!("{name} must be a non-negative number, got {x}"));
             }
+        }
+        super::shortcut::Shortcutter::parse_list(&self.shortcutters).map_err(|e| format!("shortcutters: {e}"))?;
+        if self.shortcut_step_ratio > 100.0 {
+            return Err(format!("shortcut_step_ratio must be in [0, 100], got {}", self.shortcut_step_ratio));
         }
         Ok(())
     }

@@ -1,7 +1,8 @@
-//! The naive kinodynamic rearrangement RRT: composite-state samples, random controls, best of k.
+//! The naive kinodynamic rearrangement RRT: composite-state samples, random controls, best of k
+//! (HybridActionRRT without primitives).
 
-use super::context::{Progress, Search};
+use super::context::Search;
 
-pub fn run(search: &mut Search, progress: &mut dyn Progress) {
-    super::hybrid_rrt::run(search, progress, 0.0);
+pub fn iteration(search: &mut Search) {
+    super::hybrid_rrt::iteration(search, 0.0);
 }

@@ -1,20 +1,10 @@
 //! Algorithm 1: the slice-based rearrangement RRT, step for step.
 
-use super::context::{Progress, Search};
+use super::context::Search;
 use crate::plan::ActionKind;
 use rand::Rng;
 
-pub fn run(search: &mut Search, progress: &mut dyn Progress) {
-    let mut j = 0;
-    while !search.should_stop(j) {
-        iteration(search);
-        search.found_at(j);
-        search.report(j, progress);
-        j += 1;
-    }
-}
-
-fn iteration(search: &mut Search) {
+pub fn iteration(search: &mut Search) {
     // 5-6: a target slice s^d and the closest explored slice s^a.
     let desired = search.sample_arrangement();
     let t0 = std::time::Instant::now();

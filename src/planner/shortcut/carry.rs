@@ -1,0 +1,329 @@
+//! The carry shortcutter: re-synthesises the whole plan as trap-and-carry moves along the
+//! object paths of the solution the search found.
+//!
+//! A search's solution gets each object where it has to go, but by many short, hedged pushes
+//! with the robot turning between them. Its object paths are still worth having: they find
+//! the way round the obstacles. This shortcutter keeps them and replaces the robot's part:
+//! 1. The plan is split into *episodes*: runs of actions in which one object is the one that
+//!    moves most (robot-only actions in between belong to the run). Episodes whose object moves
+//!    less than `shortcut_tolerance` in all are dropped.
+//! 2. For each episode, the generator (and, when its state does not work, the simple geometric
+//!    one) is asked for a manipulation state that pushes the
+//!    object towards the episode's last waypoint (the goal's centre for a target's last
+//!    episode), and the robot steers there, directly or, when that line would disturb an
+//!    object, backing off first and closing in from behind the grasp.
+//! 3. The robot then carries the object from waypoint to waypoint (its poses after each action
+//!    of the run that moved it), furthest reachable first, by straight robot-only lines that
+//!    keep the object's place relative to the robot, at the robot's yaw or turned to face the
+//!    way the object goes. A line counts when the object ends within `shortcut_tolerance` of
+//!    the waypoint. When no waypoint ahead is reachable (a corner the grasp cannot take), the
+//!    robot grasps anew for the waypoints ahead, a few times at most.
+//!
+//! The new plan replaces the old one only when every target ends in its goal and it is an
+//! improvement ([`super::is_improvement`]). A robot that cannot carry (a disk pushing a box)
+//! simply never gets there, and the plan stays as it was.
+
+use super::{furthest_first, is_improvement, line_is_clear, steer_chain, Budget};
+use crate::geometry::Pose2;
+use crate::physics::RestState;
+use crate::planner::context::Search;
+use crate::planner::tree::EdgeStep;
+
+/// An object counts as moved by an action when it moved more than this (m).
+const MOVED: f64 = 0.005;
+/// The most actions one straight line (approach or carry) may take.
+const MOST_PER_LINE: usize = 8;
+
+/// A run of the plan in which object `object` is the one that moves.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Episode {
+    pub object: usize,
+    /// The object's positions after each action of the run that moved it, in order.
+    pub waypoints: Vec<[f64; 2]>,
+}
+
+/// Splits a plan into episodes (see the module doc).
+pub(crate) fn episodes(start: &RestState, actions: &[EdgeStep], min_travel: f64) -> Vec<Episode> {
+    let mut out: Vec<Episode> = Vec::new();
+    let mut before = start;
+    for a in actions {
+        let mover = before.objects.iter().zip(&a.end.objects).map(|(p, q)| p.position_distance(q)).enumerate().filter(|&(_, d)| d > MOVED).fold(None, |best: Option<(usize, f64)>, (i, d)| if best.map_or(true, |b| d > b.1) { Some((i, d)) } else { best });
+        if let Some((t, _)) = mover {
+            let p = a.end.objects[t];
+            match out.last_mut() {
+                Some(e) if e.object == t => e.waypoints.push([p.x, p.y]),
+                _ => out.push(Episode { object: t, waypoints: vec![[p.x, p.y]] }),
+            }
+        }
+        before = &a.end;
+    }
+    // Incidental nudges are not worth reproducing; dropping them may join two runs of one object.
+    let start_of = |i: usize, out: &[Episode]| -> [f64; 2] {
+        let t = out[i].object;
+        out[..i].iter().rev().find(|e| e.object == t).map_or([start.objects[t].x, start.objects[t].y], |e| *e.waypoints.last().expect("non-empty"))
+    };
+    let mut kept: Vec<Episode> = Vec::new();
+    for i in 0..out.len() {
+        let from = start_of(i, &out);
+        let to = *out[i].waypoints.last().expect("non-empty");
+        if (to[0] - from[0]).hypot(to[1] - from[1]) < min_travel {
+            continue;
+        }
+        match kept.last_mut() {
+            Some(e) if e.object == out[i].object => e.waypoints.extend_from_slice(&out[i].waypoints),
+            _ => kept.push(out[i].clone()),
+        }
+    }
+    kept
+}
+
+/// One re-synthesis. Returns (lines tried, 1 if the new plan was accepted).
+pub fn run(search: &mut Search, start: &RestState, actions: &mut Vec<EdgeStep>, budget: &mut Budget) -> (u32, u32) {
+    let mut plan_episodes = episodes(start, actions, search.params.shortcut_tolerance);
+    // A target's last episode ends at its goal's centre (after the plan's own last waypoint).
+    for (t, object) in search.scene.clone().targets() {
+        if let (Some(goal), Some(last)) = (object.goal, plan_episodes.iter_mut().rev().find(|e| e.object == t)) {
+            last.waypoints.push(goal.center());
+        }
+    }
+    let mut tried = 0u32;
+    let mut new: Vec<EdgeStep> = Vec::new();
+    let mut cur = start.clone();
+    for episode in &plan_episodes {
+        if search.scene.is_goal(&cur.objects) {
+            break;
+        }
+        match carry_episode(search, &mut cur, &mut new, episode, budget, &mut tried) {
+            Some(()) => {}
+            None => return (tried, 0),
+        }
+    }
+    if search.scene.is_goal(&cur.objects) && is_improvement(&new, actions, search.params.plan_cost) {
+        *actions = new;
+        (tried, 1)
+    } else {
+        (tried, 0)
+    }
+}
+
+/// Most grasps per episode (a grasp is tried anew when the present one reaches no further
+/// waypoint).
+const MOST_GRASPS: usize = 6;
+/// Offsets (m) of a waypoint across the direction of travel, tried in turn: the search's object
+/// path may hug an obstacle that the object passes but the robot carrying it does not.
+const SHIFTS: [f64; 5] = [0.0, 0.05, -0.05, 0.1, -0.1];
+/// How far the robot backs off from an object, and stands off a grasp before closing in (m).
+const STAND_OFF: f64 = 0.12;
+
+/// Carries the episode's object along its waypoints, grasping it anew (at most `MOST_GRASPS`
+/// times) when the present grasp reaches no further waypoint. A grasp that reaches nothing is
+/// taken back before the next is tried.
+fn carry_episode(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeStep>, episode: &Episode, budget: &mut Budget, tried: &mut u32) -> Option<()> {
+    let m = episode.waypoints.len();
+    let mut reached = 0; // waypoints passed
+    let mut grasps = 0;
+    // Grasps already tried from the present state (the next grasp skips them).
+    let mut tried_here = 0;
+    let mut fresh: Option<(RestState, usize)> = None; // the state and plan length before a grasp that has not carried yet
+    let mut need_grasp = true;
+    while reached < m && !search.scene.is_goal(&cur.objects) {
+        if need_grasp {
+            if grasps == MOST_GRASPS {
+                return None;
+            }
+            grasps += 1;
+            fresh = Some((cur.clone(), new.len()));
+            grasp(search, cur, new, episode, reached, tried_here, budget, tried)?;
+            tried_here += 1;
+        }
+        match carry_step(search, cur, episode, reached, budget, tried) {
+            Some((chain, w)) => {
+                advance(cur, new, chain);
+                reached = w;
+                need_grasp = false;
+                tried_here = 0;
+                fresh = None;
+            }
+            None => {
+                if let Some((state, len)) = fresh.take() {
+                    *cur = state;
+                    new.truncate(len);
+                }
+                need_grasp = true;
+            }
+        }
+    }
+    Some(())
+}
+
+/// Goes to a manipulation state for the waypoints after `reached`: for the furthest three of
+/// them in turn, the simple geometric grasp behind the object and the generator's state, each
+/// directly or, when the direct line would disturb the object, backing off first and closing
+/// in from behind the grasp. The first `skip` routes that work are passed over (they were
+/// tried before from here).
+#[allow(clippy::too_many_arguments)]
+fn grasp(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeStep>, episode: &Episode, reached: usize, mut skip: usize, budget: &mut Budget, tried: &mut u32) -> Option<()> {
+    let t = episode.object;
+    let m = episode.waypoints.len();
+    for w in furthest_first(reached + 1, m).into_iter().take(3) {
+        let aim = episode.waypoints[w - 1];
+        let desired = Pose2::new(aim[0], aim[1], cur.objects[t].yaw);
+        let behind = behind(search, cur, t, &desired);
+        let generated = search.generate(cur, t, &desired);
+        let back_off = cur.robot.compose(&Pose2::new(-STAND_OFF, 0.0, 0.0));
+        for pose in [behind, generated] {
+            for route in [vec![pose], vec![back_off, pose.compose(&Pose2::new(-STAND_OFF, 0.0, 0.0)), pose]] {
+                if budget.exhausted(search) {
+                    return None;
+                }
+                *tried += 1;
+                let Some(chain) = follow(search, cur, &route) else { continue };
+                let end = chain.last().map_or_else(|| cur.clone(), |s| s.end.clone());
+                // The approach may settle the object into the grasp, but must not push it
+                // away nor move any other object.
+                let tol = search.params.shortcut_tolerance;
+                let undisturbed = end.objects.iter().zip(&cur.objects).enumerate().all(|(i, (a, b))| a.position_distance(b) <= if i == t { tol } else { 2.0 * super::STEER_REACH.0 });
+                if !undisturbed {
+                    continue;
+                }
+                if skip > 0 {
+                    skip -= 1;
+                    break; // the next pose
+                }
+                advance(cur, new, chain);
+                return Some(());
+            }
+        }
+    }
+    None
+}
+
+/// The simple generator's manipulation state without its spread: right behind object `t`,
+/// facing `desired` (the geometric grasp, tried when the search's generator's does not work).
+fn behind(search: &Search, cur: &RestState, t: usize, desired: &Pose2) -> Pose2 {
+    let mut simple = crate::guidance::simple::SimpleGenerator::new(search.scene.robot.push_face);
+    simple.lateral_sd = 0.0;
+    simple.yaw_sd = 0.0;
+    let props = search.scene.objects[t].properties;
+    let query = crate::guidance::ObjectQuery { object: cur.objects[t], desired: *desired, properties: &props };
+    // No spread, so no random numbers are drawn (the stream is left as it was).
+    crate::guidance::Generator::sample(&mut simple, &query, &mut rand::rngs::mock::StepRng::new(0, 0))
+}
+
+/// Steers through the poses of `route` in turn; `None` when a line is blocked or invalid.
+fn follow(search: &mut Search, from: &RestState, route: &[Pose2]) -> Option<Vec<EdgeStep>> {
+    let mut chain: Vec<EdgeStep> = Vec::new();
+    let mut at = from.clone();
+    for pose in route {
+        if !line_is_clear(search, &at, pose) {
+            return None;
+        }
+        let part = steer_chain(search, &at, pose, MOST_PER_LINE)?;
+        if let Some(s) = part.last() {
+            at = s.end.clone();
+        }
+        chain.extend(part);
+    }
+    Some(chain)
+}
+
+/// One carry line from the present grasp: to the furthest waypoint after `reached` that the
+/// object gets within `shortcut_tolerance` of (or that puts every target in its goal), at the
+/// robot's yaw or turned towards the waypoint; failing that, to the waypoints shifted across
+/// the direction of travel (`SHIFTS`). Returns the line and the waypoint's number.
+fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: usize, budget: &mut Budget, tried: &mut u32) -> Option<(Vec<EdgeStep>, usize)> {
+    let t = episode.object;
+    let o = cur.objects[t];
+    // The object's bearing in the grasp: facing the way the object goes is the heading less it.
+    let rel = cur.robot.relative(&o);
+    let bearing = rel.y.atan2(rel.x);
+    for shift in SHIFTS {
+        for w in furthest_first(reached + 1, episode.waypoints.len()) {
+            let point = episode.waypoints[w - 1];
+            let heading = (point[1] - o.y).atan2(point[0] - o.x);
+            let target = [point[0] - shift * heading.sin(), point[1] + shift * heading.cos()];
+            for yaw in [cur.robot.yaw, crate::geometry::wrap_angle(heading - bearing)] {
+                if budget.exhausted(search) {
+                    return None;
+                }
+                let to = carry_pose(cur, t, target, yaw);
+                if !line_is_clear(search, cur, &to) {
+                    continue;
+                }
+                *tried += 1;
+                let Some(chain) = steer_chain(search, cur, &to, MOST_PER_LINE) else { continue };
+                let Some(end) = chain.last().map(|s| s.end.clone()) else { continue };
+                let p = end.objects[t];
+                if (p.x - target[0]).hypot(p.y - target[1]) <= search.params.shortcut_tolerance || search.scene.is_goal(&end.objects) {
+                    return Some((chain, w));
+                }
+            }
+        }
+    }
+    None
+}
+
+/// The robot pose at yaw `yaw` that puts object `t` at `point` if the object keeps its present
+/// place relative to the robot.
+fn carry_pose(cur: &RestState, t: usize, point: [f64; 2], yaw: f64) -> Pose2 {
+    let rel = cur.robot.relative(&cur.objects[t]);
+    let at = Pose2::new(0.0, 0.0, yaw).rotate_out([rel.x, rel.y]);
+    Pose2::new(point[0] - at[0], point[1] - at[1], yaw)
+}
+
+fn advance(cur: &mut RestState, new: &mut Vec<EdgeStep>, chain: Vec<EdgeStep>) {
+    if let Some(s) = chain.last() {
+        *cur = s.end.clone();
+    }
+    new.extend(chain);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::Action;
+    use crate::plan::ActionKind;
+
+    fn state(robot: [f64; 2], objects: &[[f64; 2]]) -> RestState {
+        RestState { integration: vec![], qpos: vec![], robot: Pose2::new(robot[0], robot[1], 0.0), objects: objects.iter().map(|p| Pose2::new(p[0], p[1], 0.0)).collect() }
+    }
+
+    fn edge(end: RestState) -> EdgeStep {
+        EdgeStep { action: Action { ctrl: [0.0; 3], push_steps: 1 }, kind: ActionKind::Transit, settle_steps: 0, end }
+    }
+
+    #[test]
+    fn episodes_follow_the_object_that_moves_and_skip_transits_and_nudges() {
+        let start = state([0.0, 0.0], &[[0.1, 0.0], [1.0, 1.0]]);
+        let plan = vec![
+            edge(state([0.1, 0.0], &[[0.2, 0.0], [1.0, 1.0]])),   // push object 0
+            edge(state([0.1, 0.5], &[[0.2, 0.0], [1.0, 1.0]])),   // transit
+            edge(state([0.2, 0.5], &[[0.3, 0.1], [1.0, 1.0]])),   // push object 0 again
+            edge(state([0.9, 1.0], &[[0.3, 0.1], [1.01, 1.0]])),  // nudges object 1 by 1 cm
+            edge(state([0.9, 1.5], &[[0.3, 0.1], [1.0, 1.4]])),   // pushes object 1
+        ];
+        let e = episodes(&start, &plan, 0.05);
+        assert_eq!(e.len(), 2, "{e:?}");
+        assert_eq!(e[0], Episode { object: 0, waypoints: vec![[0.2, 0.0], [0.3, 0.1]] });
+        assert_eq!(e[1].object, 1);
+        assert_eq!(e[1].waypoints.last(), Some(&[1.0, 1.4]));
+        // A 1 cm nudge alone is no episode.
+        assert_eq!(episodes(&plan[2].end, &plan[3..4], 0.05), vec![]);
+    }
+
+    #[test]
+    fn the_carry_pose_keeps_the_object_where_it_is_relative_to_the_robot() {
+        let mut cur = state([1.0, 1.0], &[[1.1, 1.0]]);
+        cur.robot.yaw = std::f64::consts::FRAC_PI_2;
+        cur.objects[0] = Pose2::new(1.0, 1.1, 0.3);
+        let to = carry_pose(&cur, 0, [2.0, 3.0], cur.robot.yaw);
+        assert!((to.yaw - cur.robot.yaw).abs() < 1e-12);
+        let rel = cur.robot.relative(&cur.objects[0]);
+        let p = to.compose(&rel);
+        assert!((p.x - 2.0).abs() < 1e-12 && (p.y - 3.0).abs() < 1e-12, "{p:?}");
+        // Turned: the object is still where the grasp holds it.
+        let turned = carry_pose(&cur, 0, [2.0, 3.0], 0.4);
+        let q = turned.compose(&Pose2::new(rel.x, rel.y, 0.0));
+        assert!((q.x - 2.0).abs() < 1e-12 && (q.y - 3.0).abs() < 1e-12 && (turned.yaw - 0.4).abs() < 1e-12, "{q:?}");
+    }
+}

@@ -1,0 +1,317 @@
+//! Shortcutting: making a solution cheaper to execute without losing it.
+//!
+//! Three shortcutters share one budget of MuJoCo steps (never wall-clock time, so the same seed
+//! gives the same plan on any machine and under any load):
+//! - [`jump`] with the `steer` connector: walks the plan forward and, from each state, steers the
+//!   robot in a straight line to the pose it has at a later state (furthest first). When the
+//!   objects then lie where they lay at that later state, the actions in between are dropped.
+//!   This merges transit runs, removes detours, and merges pushes of an object the robot carries.
+//! - [`jump`] with the `oracle` connector: the same walk, but connects two states by asking the
+//!   generator for a manipulation state and the policy for a push of the object that moved most,
+//!   then steering to the later robot pose (the paper authors' oracle shortcutter).
+//! - [`naive`]: the authors' naive shortcutter: random pairs of states, robot-only steering between
+//!   them, and a full re-propagation of the rest of the plan.
+//!
+//! Every candidate plan is propagated through the physics from the start of its changed segment
+//! to its end; it replaces the current plan only when it is valid, reaches the goal, and is
+//! cheaper (see [`is_improvement`]). So a plan never gets longer, slower or invalid.
+
+mod carry;
+mod jump;
+mod naive;
+
+use super::context::{Progress, Search};
+use super::tree::EdgeStep;
+use crate::geometry::{wrap_angle, Pose2};
+use crate::physics::{Contact, Propagator, RestState};
+use crate::plan::ActionKind;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// What a plan costs, for shortcutting and anytime improvement.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanCost {
+    /// The robot's motion time: every action's push and settle steps, in seconds.
+    Time,
+    /// The number of actions (ties broken by motion time).
+    Actions,
+}
+
+/// One shortcutting pass, by its configuration name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shortcutter {
+    Carry,
+    Steer,
+    Oracle,
+    Naive,
+}
+
+impl Shortcutter {
+    pub const ALL: [Shortcutter; 4] = [Shortcutter::Carry, Shortcutter::Steer, Shortcutter::Oracle, Shortcutter::Naive];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Shortcutter::Carry => "carry",
+            Shortcutter::Steer => "steer",
+            Shortcutter::Oracle => "oracle",
+            Shortcutter::Naive => "naive",
+        }
+    }
+
+    /// Parses a comma-separated list (`steer,oracle,naive`); empty or `none` is no shortcutting.
+    pub fn parse_list(text: &str) -> Result<Vec<Shortcutter>, String> {
+        let text = text.trim();
+        if text.is_empty() || text == "none" {
+            return Ok(Vec::new());
+        }
+        text.split(',')
+            .map(|name| {
+                let name = name.trim();
+                Shortcutter::ALL.into_iter().find(|s| s.name() == name).ok_or_else(|| format!("unknown shortcutter '{name}' (carry, steer, oracle, naive, or none)"))
+            })
+            .collect()
+    }
+}
+
+/// Simulated steps of a plan's actions (push and settle): its motion time in steps.
+pub fn motion_steps(actions: &[EdgeStep]) -> u64 {
+    actions.iter().map(|a| a.action.push_steps as u64 + a.settle_steps as u64).sum()
+}
+
+/// Whether `candidate` may replace `current`: not more actions, not more motion time, and
+/// strictly cheaper under `cost`.
+pub fn is_improvement(candidate: &[EdgeStep], current: &[EdgeStep], cost: PlanCost) -> bool {
+    let (cn, ct) = (candidate.len(), motion_steps(candidate));
+    let (n, t) = (current.len(), motion_steps(current));
+    if cn > n || ct > t {
+        return false;
+    }
+    match cost {
+        PlanCost::Time => ct < t || (ct == t && cn < n),
+        PlanCost::Actions => cn < n || (cn == n && ct < t),
+    }
+}
+
+/// A budget of MuJoCo steps (the step counter's value at which to stop), plus the wall-clock
+/// safety cap that only binds when something is wrong (it makes results machine dependent,
+/// so a plan's stats record when it bit).
+pub struct Budget {
+    until_steps: u64,
+    deadline: Option<Instant>,
+    pub wall_cap_hit: bool,
+}
+
+impl Budget {
+    pub fn new(search: &Search, steps: u64, wall_cap_s: f64) -> Budget {
+        let deadline = (wall_cap_s > 0.0).then(|| Instant::now() + std::time::Duration::from_secs_f64(wall_cap_s));
+        Budget { until_steps: search.sim.counters.mj_steps.saturating_add(steps), deadline, wall_cap_hit: false }
+    }
+
+    /// Whether no more may be spent: steps used up, Ctrl-C, or the wall-clock cap.
+    pub fn exhausted(&mut self, search: &Search) -> bool {
+        if search.sim.counters.mj_steps >= self.until_steps || search.interrupted() {
+            return true;
+        }
+        if self.deadline.is_some_and(|d| Instant::now() >= d) {
+            self.wall_cap_hit = true;
+            return true;
+        }
+        false
+    }
+}
+
+/// Indices from `hi` down to `lo`, furthest first: `hi`, then halfway, a quarter of the way,
+/// ..., and `lo` last (empty when `hi < lo`): a few tries that find a far target when there is
+/// one, without trying every index.
+pub(crate) fn furthest_first(lo: usize, hi: usize) -> Vec<usize> {
+    let mut out = Vec::new();
+    if hi < lo {
+        return out;
+    }
+    let mut gap = hi - lo;
+    loop {
+        out.push(lo + gap);
+        if gap == 0 {
+            break;
+        }
+        gap /= 2;
+    }
+    out
+}
+
+/// Whether the robot's straight line from `from` to `to` (yaw the short way) stays in the
+/// workspace and off static obstacles, checked at poses 1 cm / 0.05 rad apart.
+fn line_is_clear(search: &mut Search, from: &RestState, to: &Pose2) -> bool {
+    let a = from.robot;
+    let dyaw = wrap_angle(to.yaw - a.yaw);
+    let n = ((a.position_distance(to) / 0.01).max(dyaw.abs() / 0.05).ceil() as usize).max(1);
+    (1..=n).all(|i| {
+        let f = i as f64 / n as f64;
+        let pose = Pose2::new(a.x + f * (to.x - a.x), a.y + f * (to.y - a.y), wrap_angle(a.yaw + f * dyaw));
+        !matches!(search.sim.robot_contact(from, &pose), Contact::Obstacle(_) | Contact::OutsideWorkspace)
+    })
+}
+
+
+/// Propagates `command` from `state` as an action of intended kind `intended`.
+pub(crate) fn step(search: &mut Search, state: &RestState, command: crate::guidance::Command, intended: ActionKind) -> Option<EdgeStep> {
+    let (action, settle_steps, end) = search.propagate(state, command)?;
+    let kind = Search::kind_of(intended, state, &end);
+    Some(EdgeStep { action, kind, settle_steps, end })
+}
+
+/// Re-propagates an old action (same control and step count) from `state`.
+pub(crate) fn replay_one(search: &mut Search, state: &RestState, old: &EdgeStep) -> Option<EdgeStep> {
+    let command = crate::guidance::Command { ctrl: old.action.ctrl, duration: old.action.duration(search.timestep()) };
+    step(search, state, command, old.kind)
+}
+
+/// How close steering must bring the robot to its target pose before a correction is added
+/// (m, rad). A velocity-controlled robot that carries or pushes an object lags behind its
+/// command, so one straight line can fall centimetres short.
+pub(crate) const STEER_REACH: (f64, f64) = (0.005, 0.05);
+
+/// Robot-only straight-line steering from `state` to robot pose `to` in fewer than `most`
+/// actions, propagated, with one correcting line from where the robot came to rest when it
+/// fell short. `None` when that takes `most` actions or more, or an action is invalid.
+pub(crate) fn steer_chain(search: &mut Search, state: &RestState, to: &crate::geometry::Pose2, most: usize) -> Option<Vec<EdgeStep>> {
+    let unbounded = u32::MAX;
+    let commands = super::context::steer(&state.robot, to, &search.limits, unbounded);
+    if commands.len() >= most {
+        return None;
+    }
+    let mut chain = Vec::with_capacity(commands.len() + 1);
+    let mut at = state.clone();
+    for command in commands {
+        let s = step(search, &at, command, ActionKind::Transit)?;
+        at = s.end.clone();
+        chain.push(s);
+    }
+    let off = at.robot.position_distance(to) > STEER_REACH.0 || crate::geometry::wrap_angle(at.robot.yaw - to.yaw).abs() > STEER_REACH.1;
+    if off && !chain.is_empty() {
+        let correction = super::context::steer(&at.robot, to, &search.limits, unbounded);
+        if chain.len() + correction.len() < most {
+            for command in correction {
+                let s = step(search, &at, command, ActionKind::Transit)?;
+                at = s.end.clone();
+                chain.push(s);
+            }
+        }
+    }
+    Some(chain)
+}
+
+/// What shortcutting did (a plan's `stats`).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct ShortcutStats {
+    /// The MuJoCo step budget it was given, and what it spent.
+    pub budget_steps: u64,
+    pub mj_steps: u64,
+    pub propagations: u64,
+    /// Candidates tried and accepted, per shortcutter (in the order they ran).
+    pub attempts: Vec<(String, u32)>,
+    pub accepted: Vec<(String, u32)>,
+    /// Whether the wall-clock safety cap (`shortcut_time_s`) ended it (then the plan depends
+    /// on the machine).
+    pub wall_cap_hit: bool,
+}
+
+/// Runs the configured shortcutters in rounds (each takes what the previous one left) until
+/// a round changes nothing or the budget is spent. Returns the shortened plan.
+pub fn shortcut(search: &mut Search, start: &RestState, mut actions: Vec<EdgeStep>, budget_steps: u64, stats: &mut ShortcutStats, progress: &mut dyn Progress) -> Vec<EdgeStep> {
+    let passes = match Shortcutter::parse_list(&search.params.shortcutters) {
+        Ok(p) => p,
+        Err(_) => Vec::new(), // validated with the parameters
+    };
+    let steps0 = search.sim.counters.mj_steps;
+    let props0 = search.sim.counters.propagations;
+    let mut budget = Budget::new(search, budget_steps, search.params.shortcut_time_s);
+    stats.budget_steps += budget_steps;
+    const MAX_ROUNDS: usize = 4;
+    for _round in 0..MAX_ROUNDS {
+        let mut changed = false;
+        for &pass in &passes {
+            if budget.exhausted(search) || actions.is_empty() {
+                break;
+            }
+            let before = actions.len();
+            let (tried, took) = match pass {
+                Shortcutter::Carry => carry::run(search, start, &mut actions, &mut budget),
+                Shortcutter::Steer => jump::run(search, start, &mut actions, jump::Connector::Steer, &mut budget),
+                Shortcutter::Oracle => jump::run(search, start, &mut actions, jump::Connector::Oracle, &mut budget),
+                Shortcutter::Naive => naive::run(search, start, &mut actions, &mut budget),
+            };
+            add(&mut stats.attempts, pass.name(), tried);
+            add(&mut stats.accepted, pass.name(), took);
+            if took > 0 {
+                changed = true;
+                progress.message(&format!("shortcut ({}): {} -> {} actions", pass.name(), before, actions.len()));
+            }
+        }
+        if !changed || budget.exhausted(search) {
+            break;
+        }
+    }
+    stats.mj_steps += search.sim.counters.mj_steps - steps0;
+    stats.propagations += search.sim.counters.propagations - props0;
+    stats.wall_cap_hit |= budget.wall_cap_hit;
+    actions
+}
+
+fn add(counts: &mut Vec<(String, u32)>, name: &str, n: u32) {
+    match counts.iter_mut().find(|(k, _)| k == name) {
+        Some((_, c)) => *c += n,
+        None => counts.push((name.to_string(), n)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::Action;
+
+    fn edge(push: u32, settle: u32) -> EdgeStep {
+        let end = RestState { integration: vec![], qpos: vec![], robot: Default::default(), objects: vec![] };
+        EdgeStep { action: Action { ctrl: [0.0; 3], push_steps: push }, kind: ActionKind::Transit, settle_steps: settle, end }
+    }
+
+    #[test]
+    fn an_improvement_is_never_longer_nor_slower() {
+        let current = vec![edge(100, 10), edge(100, 10)];
+        // Fewer actions but more time: refused under either cost.
+        assert!(!is_improvement(&[edge(300, 10)], &current, PlanCost::Actions));
+        assert!(!is_improvement(&[edge(300, 10)], &current, PlanCost::Time));
+        // Fewer actions and less time: accepted under both.
+        assert!(is_improvement(&[edge(150, 10)], &current, PlanCost::Actions));
+        assert!(is_improvement(&[edge(150, 10)], &current, PlanCost::Time));
+        // Same count, less time.
+        assert!(is_improvement(&[edge(100, 10), edge(50, 10)], &current, PlanCost::Actions));
+        // Identical: not an improvement (so passes end).
+        assert!(!is_improvement(&current, &current, PlanCost::Time));
+        assert!(!is_improvement(&[edge(100, 10), edge(100, 10), edge(1, 0)], &current, PlanCost::Time));
+    }
+
+    #[test]
+    fn furthest_first_runs_from_the_far_end_down_to_the_near_one() {
+        assert_eq!(furthest_first(2, 50), vec![50, 26, 14, 8, 5, 3, 2]);
+        assert_eq!(furthest_first(12, 12), vec![12]);
+        assert_eq!(furthest_first(12, 13), vec![13, 12]);
+        assert!(furthest_first(13, 12).is_empty());
+        for (lo, hi) in [(2, 50), (5, 40), (9, 9)] {
+            let t = furthest_first(lo, hi);
+            assert!(t.windows(2).all(|w| w[0] > w[1]), "{t:?}");
+            assert_eq!((t[0], *t.last().unwrap()), (hi, lo));
+        }
+    }
+
+    #[test]
+    fn shortcutter_lists_parse_and_name_the_culprit() {
+        assert_eq!(Shortcutter::parse_list("carry,steer,oracle,naive").unwrap(), Shortcutter::ALL.to_vec());
+        assert_eq!(Shortcutter::parse_list(" naive ").unwrap(), vec![Shortcutter::Naive]);
+        assert!(Shortcutter::parse_list("none").unwrap().is_empty());
+        assert!(Shortcutter::parse_list("").unwrap().is_empty());
+        let e = Shortcutter::parse_list("steer,local").unwrap_err();
+        assert!(e.contains("'local'"), "{e}");
+    }
+}
