@@ -10,8 +10,8 @@
 //! 2. For each episode, the generator (and, when its state does not work, the simple geometric
 //!    one) is asked for a manipulation state that pushes the
 //!    object towards the episode's last waypoint (the goal's centre for a target's last
-//!    episode), and the robot steers there, directly or, when that line would disturb an
-//!    object, backing off first and closing in from behind the grasp.
+//!    episode), and the robot steers there by a route that touches no object on the way
+//!    (straight, or through a stand-off pose behind the grasp and at most one via pose).
 //! 3. The robot then carries the object from waypoint to waypoint (its poses after each action
 //!    of the run that moved it), furthest reachable first, by straight robot-only lines that
 //!    keep the object's place relative to the robot, at the robot's yaw or turned to face the
@@ -19,11 +19,15 @@
 //!    the waypoint. When no waypoint ahead is reachable (a corner the grasp cannot take), the
 //!    robot grasps anew for the waypoints ahead, a few times at most.
 //!
+//! The episodes are carried one object at a time first (each object along all its waypoints,
+//! in the order of the objects' last episodes, so a plan that moves objects back and forth
+//! becomes one carry per object); if that fails, episode by episode as the plan has them.
+//!
 //! The new plan replaces the old one only when every target ends in its goal and it is an
 //! improvement ([`super::is_improvement`]). A robot that cannot carry (a disk pushing a box)
 //! simply never gets there, and the plan stays as it was.
 
-use super::{furthest_first, is_improvement, line_is_clear, steer_chain, Budget};
+use super::{furthest_first, is_improvement, line_is_clear, line_is_free, steer_chain, Budget, Touch};
 use crate::geometry::Pose2;
 use crate::physics::RestState;
 use crate::planner::context::Search;
@@ -77,33 +81,60 @@ pub(crate) fn episodes(start: &RestState, actions: &[EdgeStep], min_travel: f64)
     kept
 }
 
-/// One re-synthesis. Returns (lines tried, 1 if the new plan was accepted).
+/// One episode per object, in the order of the objects' last episodes, each along all its
+/// waypoints: a plan that moves objects back and forth, or in turns, becomes one carry per
+/// object (the furthest-first carry then skips what it can).
+pub(crate) fn by_object(episodes: &[Episode]) -> Vec<Episode> {
+    let mut order: Vec<usize> = Vec::new();
+    for e in episodes.iter().rev() {
+        if !order.contains(&e.object) {
+            order.push(e.object);
+        }
+    }
+    order.reverse();
+    order.into_iter().map(|t| Episode { object: t, waypoints: episodes.iter().filter(|e| e.object == t).flat_map(|e| e.waypoints.iter().copied()).collect() }).collect()
+}
+
+/// Re-synthesises the plan, one object at a time first (see [`by_object`]), then, if that
+/// fails, episode by episode as the plan has them. Returns (lines tried, 1 if a new plan was
+/// accepted).
 pub fn run(search: &mut Search, start: &RestState, actions: &mut Vec<EdgeStep>, budget: &mut Budget) -> (u32, u32) {
-    let mut plan_episodes = episodes(start, actions, search.params.shortcut_tolerance);
+    let mut episodes = episodes(start, actions, search.params.shortcut_tolerance);
     // A target's last episode ends at its goal's centre (after the plan's own last waypoint).
     for (t, object) in search.scene.clone().targets() {
-        if let (Some(goal), Some(last)) = (object.goal, plan_episodes.iter_mut().rev().find(|e| e.object == t)) {
+        if let (Some(goal), Some(last)) = (object.goal, episodes.iter_mut().rev().find(|e| e.object == t)) {
             last.waypoints.push(goal.center());
         }
     }
+    let merged = by_object(&episodes);
     let mut tried = 0u32;
+    let orders = if merged == episodes { vec![episodes] } else { vec![merged, episodes] };
+    for order in orders {
+        if let Some(new) = synthesise(search, start, &order, budget, &mut tried) {
+            if is_improvement(&new, actions, search.params.plan_cost) {
+                *actions = new;
+                return (tried, 1);
+            }
+        }
+        if budget.exhausted(search) {
+            break;
+        }
+    }
+    (tried, 0)
+}
+
+/// Carries the episodes' objects in turn from the start state; the plan, if every target ends
+/// in its goal.
+fn synthesise(search: &mut Search, start: &RestState, episodes: &[Episode], budget: &mut Budget, tried: &mut u32) -> Option<Vec<EdgeStep>> {
     let mut new: Vec<EdgeStep> = Vec::new();
     let mut cur = start.clone();
-    for episode in &plan_episodes {
+    for episode in episodes {
         if search.scene.is_goal(&cur.objects) {
             break;
         }
-        match carry_episode(search, &mut cur, &mut new, episode, budget, &mut tried) {
-            Some(()) => {}
-            None => return (tried, 0),
-        }
+        carry_episode(search, &mut cur, &mut new, episode, budget, tried)?;
     }
-    if search.scene.is_goal(&cur.objects) && is_improvement(&new, actions, search.params.plan_cost) {
-        *actions = new;
-        (tried, 1)
-    } else {
-        (tried, 0)
-    }
+    search.scene.is_goal(&cur.objects).then_some(new)
 }
 
 /// Most grasps per episode (a grasp is tried anew when the present one reaches no further
@@ -158,9 +189,8 @@ fn carry_episode(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeSte
 
 /// Goes to a manipulation state for the waypoints after `reached`: for the furthest three of
 /// them in turn, the simple geometric grasp behind the object and the generator's state, each
-/// directly or, when the direct line would disturb the object, backing off first and closing
-/// in from behind the grasp. The first `skip` routes that work are passed over (they were
-/// tried before from here).
+/// by a route that touches no object on the way (see [`route`]). The first `skip` grasps that
+/// work are passed over (they were tried before from here).
 #[allow(clippy::too_many_arguments)]
 fn grasp(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeStep>, episode: &Episode, reached: usize, mut skip: usize, budget: &mut Budget, tried: &mut u32) -> Option<()> {
     let t = episode.object;
@@ -170,28 +200,83 @@ fn grasp(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeStep>, epis
         let desired = Pose2::new(aim[0], aim[1], cur.objects[t].yaw);
         let behind = behind(search, cur, t, &desired);
         let generated = search.generate(cur, t, &desired);
-        let back_off = cur.robot.compose(&Pose2::new(-STAND_OFF, 0.0, 0.0));
         for pose in [behind, generated] {
-            for route in [vec![pose], vec![back_off, pose.compose(&Pose2::new(-STAND_OFF, 0.0, 0.0)), pose]] {
-                if budget.exhausted(search) {
-                    return None;
+            if budget.exhausted(search) {
+                return None;
+            }
+            *tried += 1;
+            let Some(route) = route(search, cur, &pose) else { continue };
+            let Some(chain) = follow(search, cur, &route) else { continue };
+            let end = chain.last().map_or_else(|| cur.clone(), |s| s.end.clone());
+            // The approach may settle the object into the grasp, but must not push it away
+            // nor move any other object.
+            let tol = search.params.shortcut_tolerance;
+            let undisturbed = end.objects.iter().zip(&cur.objects).enumerate().all(|(i, (a, b))| a.position_distance(b) <= if i == t { tol } else { 2.0 * super::STEER_REACH.0 });
+            if !undisturbed {
+                continue;
+            }
+            if skip > 0 {
+                skip -= 1;
+                continue;
+            }
+            advance(cur, new, chain);
+            return Some(());
+        }
+    }
+    None
+}
+
+/// Spacing (m) of the via poses a route may pass through.
+const VIA_SPACING: f64 = 0.1;
+/// Most via poses a route search checks.
+const MOST_VIAS: usize = 48;
+
+/// A route for the robot alone from where it is in `cur` to grasp pose `grasp`: poses to steer
+/// through in turn. No line touches an object (a grasp stands clear of its object, as the
+/// generators' states do). Tried in order: straight to the grasp; through a stand-off pose
+/// `STAND_OFF` (or half that, near the workspace's edge) behind the grasp, closing in along its
+/// facing; each also after first backing off `STAND_OFF` straight back (out of a grasp the
+/// robot holds now); then through one via pose before the stand-off, with or without backing off, the shortest detours first of a grid over
+/// the workspace at `VIA_SPACING` (at the grasp's yaw). `None` when none is free.
+fn route(search: &mut Search, cur: &RestState, grasp: &Pose2) -> Option<Vec<Pose2>> {
+    let start = cur.robot;
+    let back_off = start.compose(&Pose2::new(-STAND_OFF, 0.0, 0.0));
+    // Near the workspace's edge a full stand-off may lie outside it: then a half one.
+    let stand_offs = [STAND_OFF, 0.5 * STAND_OFF].map(|d| grasp.compose(&Pose2::new(-d, 0.0, 0.0)));
+    let free = |search: &mut Search, route: &[Pose2]| {
+        let mut a = start;
+        route.iter().all(|b| {
+            let ok = line_is_free(search, cur, &a, b, Touch::Nothing);
+            a = *b;
+            ok
+        })
+    };
+    let mut direct = vec![vec![*grasp], vec![back_off, *grasp]];
+    for s in stand_offs {
+        direct.push(vec![s, *grasp]);
+        direct.push(vec![back_off, s, *grasp]);
+    }
+    for route in direct {
+        if free(search, &route) {
+            return Some(route);
+        }
+    }
+    let (lo, hi) = search.scene.workspace.bounds();
+    let (nx, ny) = (((hi[0] - lo[0]) / VIA_SPACING) as usize, ((hi[1] - lo[1]) / VIA_SPACING) as usize);
+    let mut vias: Vec<(f64, Pose2)> = Vec::new();
+    for i in 0..=nx {
+        for j in 0..=ny {
+            let v = Pose2::new(lo[0] + i as f64 * VIA_SPACING, lo[1] + j as f64 * VIA_SPACING, grasp.yaw);
+            vias.push((start.position_distance(&v) + v.position_distance(grasp), v));
+        }
+    }
+    vias.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (_, via) in vias.into_iter().take(MOST_VIAS) {
+        for s in stand_offs {
+            for route in [vec![via, s, *grasp], vec![back_off, via, s, *grasp]] {
+                if free(search, &route) {
+                    return Some(route);
                 }
-                *tried += 1;
-                let Some(chain) = follow(search, cur, &route) else { continue };
-                let end = chain.last().map_or_else(|| cur.clone(), |s| s.end.clone());
-                // The approach may settle the object into the grasp, but must not push it
-                // away nor move any other object.
-                let tol = search.params.shortcut_tolerance;
-                let undisturbed = end.objects.iter().zip(&cur.objects).enumerate().all(|(i, (a, b))| a.position_distance(b) <= if i == t { tol } else { 2.0 * super::STEER_REACH.0 });
-                if !undisturbed {
-                    continue;
-                }
-                if skip > 0 {
-                    skip -= 1;
-                    break; // the next pose
-                }
-                advance(cur, new, chain);
-                return Some(());
             }
         }
     }
@@ -215,9 +300,6 @@ fn follow(search: &mut Search, from: &RestState, route: &[Pose2]) -> Option<Vec<
     let mut chain: Vec<EdgeStep> = Vec::new();
     let mut at = from.clone();
     for pose in route {
-        if !line_is_clear(search, &at, pose) {
-            return None;
-        }
         let part = steer_chain(search, &at, pose, MOST_PER_LINE)?;
         if let Some(s) = part.last() {
             at = s.end.clone();
@@ -309,6 +391,14 @@ mod tests {
         assert_eq!(e[1].waypoints.last(), Some(&[1.0, 1.4]));
         // A 1 cm nudge alone is no episode.
         assert_eq!(episodes(&plan[2].end, &plan[3..4], 0.05), vec![]);
+    }
+
+    #[test]
+    fn by_object_orders_objects_by_their_last_episode_and_joins_their_waypoints() {
+        let e = |object: usize, w: &[[f64; 2]]| Episode { object, waypoints: w.to_vec() };
+        let plan = [e(0, &[[1.0, 0.0]]), e(1, &[[5.0, 0.0]]), e(0, &[[2.0, 0.0], [3.0, 0.0]]), e(2, &[[9.0, 0.0]]), e(1, &[[6.0, 0.0]])];
+        assert_eq!(by_object(&plan), vec![e(0, &[[1.0, 0.0], [2.0, 0.0], [3.0, 0.0]]), e(2, &[[9.0, 0.0]]), e(1, &[[5.0, 0.0], [6.0, 0.0]])]);
+        assert_eq!(by_object(&plan[..1]), plan[..1].to_vec());
     }
 
     #[test]

@@ -140,19 +140,39 @@ pub(crate) fn furthest_first(lo: usize, hi: usize) -> Vec<usize> {
     out
 }
 
-/// Whether the robot's straight line from `from` to `to` (yaw the short way) stays in the
-/// workspace and off static obstacles, checked at poses 1 cm / 0.05 rad apart.
-fn line_is_clear(search: &mut Search, from: &RestState, to: &Pose2) -> bool {
-    let a = from.robot;
-    let dyaw = wrap_angle(to.yaw - a.yaw);
-    let n = ((a.position_distance(to) / 0.01).max(dyaw.abs() / 0.05).ceil() as usize).max(1);
-    (1..=n).all(|i| {
-        let f = i as f64 / n as f64;
-        let pose = Pose2::new(a.x + f * (to.x - a.x), a.y + f * (to.y - a.y), wrap_angle(a.yaw + f * dyaw));
-        !matches!(search.sim.robot_contact(from, &pose), Contact::Obstacle(_) | Contact::OutsideWorkspace)
-    })
+/// What a robot line may touch besides free space.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Touch {
+    /// Any object (pushing and carrying lines).
+    Objects,
+    /// Only this object (closing in on a grasp).
+    Only(usize),
+    /// Nothing (a transit that must leave every object where it is).
+    Nothing,
 }
 
+/// Whether the robot's straight line from `from`'s robot pose to `to` (yaw the short way) stays
+/// in the workspace and off static obstacles, checked at poses 1 cm / 0.05 rad apart.
+pub(crate) fn line_is_clear(search: &mut Search, from: &RestState, to: &Pose2) -> bool {
+    line_is_free(search, from, &from.robot, to, Touch::Objects)
+}
+
+/// Whether the robot's straight line from `a` to `b`, among the objects of `at`, stays in the
+/// workspace, off static obstacles and off the objects that `touch` does not allow (poses 1 cm /
+/// 0.05 rad apart; a static check of poses, not of the motion's dynamics).
+pub(crate) fn line_is_free(search: &mut Search, at: &RestState, a: &Pose2, b: &Pose2, touch: Touch) -> bool {
+    let dyaw = wrap_angle(b.yaw - a.yaw);
+    let n = ((a.position_distance(b) / 0.01).max(dyaw.abs() / 0.05).ceil() as usize).max(1);
+    (1..=n).all(|i| {
+        let f = i as f64 / n as f64;
+        let pose = Pose2::new(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), wrap_angle(a.yaw + f * dyaw));
+        match search.sim.robot_contact(at, &pose) {
+            Contact::Free => true,
+            Contact::Object(i) => touch == Touch::Objects || touch == Touch::Only(i),
+            Contact::Obstacle(_) | Contact::OutsideWorkspace => false,
+        }
+    })
+}
 
 /// Propagates `command` from `state` as an action of intended kind `intended`.
 pub(crate) fn step(search: &mut Search, state: &RestState, command: crate::guidance::Command, intended: ActionKind) -> Option<EdgeStep> {
