@@ -83,6 +83,96 @@ fn shortcutting_never_makes_a_plan_invalid_or_longer() {
     }
 }
 
+/// Two threads spinning until dropped: background load on this machine's cores.
+struct BusyLoad(std::sync::Arc<std::sync::atomic::AtomicBool>, Vec<std::thread::JoinHandle<()>>);
+
+impl BusyLoad {
+    fn start(threads: usize) -> BusyLoad {
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let handles = (0..threads)
+            .map(|_| {
+                let stop = stop.clone();
+                std::thread::spawn(move || {
+                    let mut x: u64 = 1;
+                    while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+                        x = std::hint::black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1));
+                    }
+                })
+            })
+            .collect();
+        BusyLoad(stop, handles)
+    }
+}
+
+impl Drop for BusyLoad {
+    fn drop(&mut self) {
+        self.0.store(true, std::sync::atomic::Ordering::Relaxed);
+        for h in self.1.drain(..) {
+            let _ = h.join();
+        }
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_shortcut_plan_under_background_load() {
+    // Shortcutting and improvement are bounded by MuJoCo steps, not by the clock, so a loaded
+    // machine writes the same plan, byte for byte apart from wall-clock fields.
+    let dir = TempDir::new("planner-load");
+    let (a, b) = (dir.join("a.json"), dir.join("b.json"));
+    let flags = ["--iterations", "3000", "--param", "improve_steps=150000"];
+    assert_eq!(plan("scenes/slalom.xml", "slice-rrt", 3, &a, &flags).status.code(), Some(0));
+    {
+        let _load = BusyLoad::start(2);
+        assert_eq!(plan("scenes/slalom.xml", "slice-rrt", 3, &b, &flags).status.code(), Some(0));
+    }
+    let (pa, pb) = (without_wall_clock(read_json(&a)), without_wall_clock(read_json(&b)));
+    assert_eq!(pa, pb);
+    assert_eq!(pa["stats"]["shortcut"]["wall_cap_hit"], false);
+    assert!(pa["stats"]["improve_searches"].as_u64().unwrap() >= 1, "{}", pa["stats"]);
+    assert!(pa["stats"]["plan_actions"].as_u64() < pa["stats"]["plan_actions_before_shortcut"].as_u64(), "{}", pa["stats"]);
+}
+
+#[test]
+fn ctrl_c_during_improvement_writes_the_best_plan_so_far_and_it_replays() {
+    let dir = TempDir::new("planner-improve-int");
+    let out = dir.join("i.json");
+    // How long the search and shortcutting take here, to signal well after them.
+    let t = std::time::Instant::now();
+    assert_eq!(plan("scenes/push_one.xml", "slice-rrt", 1, &dir.join("quick.json"), &["--iterations", "1500"]).status.code(), Some(0));
+    let wait = (t.elapsed() * 3).max(std::time::Duration::from_secs(2));
+    let mut child = Command::new(bin())
+        .args(["plan", "scenes/push_one.xml", "--guidance", "simple", "--seed", "1", "--quiet", "--time-limit", "0", "--iterations", "1500", "--param", "improve_steps=1000000000", "--out"])
+        .arg(&out)
+        .spawn()
+        .unwrap();
+    std::thread::sleep(wait);
+    assert!(child.try_wait().unwrap().is_none(), "improvement ended before the signal");
+    assert!(Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+    let started = std::time::Instant::now();
+    let status = child.wait().unwrap();
+    assert!(started.elapsed() < std::time::Duration::from_secs(30), "nudge did not stop after SIGINT");
+    assert_eq!(status.code(), Some(0), "a solved plan stays solved when improvement is interrupted");
+    let p = read_json(&out);
+    assert_eq!(p["solved"], true);
+    assert!(p["stats"]["improve_searches"].as_u64().unwrap() >= 1, "{}", p["stats"]);
+    let r = Command::new(bin()).arg("replay").arg(&out).output().unwrap();
+    assert_eq!(r.status.code(), Some(0), "{}", String::from_utf8_lossy(&r.stdout));
+}
+
+#[test]
+fn every_shipped_scenes_readme_plan_replays_exactly() {
+    // The README's main job on each shipped problem: `nudge plan SCENE` with its defaults
+    // (bounded here by a step limit), then a replay as any MuJoCo client would do it.
+    let dir = TempDir::new("planner-shipped");
+    for scene in ["push_one", "slalom", "slalom_slippery", "slalom_disk", "two_boxes_wall", "movable_wall"] {
+        let out = dir.join(format!("{scene}.json"));
+        let o = Command::new(bin()).args(["plan", &format!("scenes/{scene}.xml"), "--quiet", "--step-limit", "3000000", "--out"]).arg(&out).output().unwrap();
+        assert!(matches!(o.status.code(), Some(0 | 1)), "{scene}: {}", String::from_utf8_lossy(&o.stderr));
+        let r = Command::new(bin()).args(["replay", "--allow-unsolved"]).arg(&out).output().unwrap();
+        assert_eq!(r.status.code(), Some(0), "{scene}: {}", String::from_utf8_lossy(&r.stdout));
+    }
+}
+
 #[test]
 fn unsolved_within_budget_exits_1_and_still_writes_the_plan() {
     let dir = TempDir::new("planner-unsolved");

@@ -126,6 +126,68 @@ pub fn median(values: impl IntoIterator<Item = f64>) -> Option<f64> {
     Some(if v.len() % 2 == 1 { v[m] } else { (v[m - 1] + v[m]) / 2.0 })
 }
 
+/// The quartiles (first, median, third) of values, by linear interpolation between order
+/// statistics (the median is [`median`]'s); `None` when empty.
+pub fn quartiles(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64, f64)> {
+    let mut v: Vec<f64> = values.into_iter().collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let at = |q: f64| {
+        let h = q * (v.len() - 1) as f64;
+        let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
+        v[lo] + (h - lo as f64) * (v[hi] - v[lo])
+    };
+    Some((at(0.25), at(0.5), at(0.75)))
+}
+
+/// What a plan-quality column shows of the solved trials of a cell.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlanMeasure {
+    /// Actions of the written plan (after shortcutting).
+    Actions,
+    /// Its motion time, seconds (push and settle steps).
+    MotionTime,
+    /// The same two for the search's first solution, before shortcutting.
+    ActionsBefore,
+    MotionTimeBefore,
+    /// MuJoCo steps spent after the first solution (shortcutting and improvement) over the
+    /// steps the search took to it.
+    ShortcutStepShare,
+}
+
+impl PlanMeasure {
+    fn of(self, r: &TrialRecord) -> Option<f64> {
+        match self {
+            PlanMeasure::Actions => Some(r.plan_actions as f64),
+            PlanMeasure::MotionTime => Some(r.plan_duration),
+            PlanMeasure::ActionsBefore => Some(r.plan_actions_before_shortcut as f64),
+            PlanMeasure::MotionTimeBefore => Some(r.plan_duration_before_shortcut),
+            PlanMeasure::ShortcutStepShare => {
+                let to_solution = r.first_solution_mj_steps?;
+                (to_solution > 0).then(|| r.mj_steps.saturating_sub(to_solution) as f64 / to_solution as f64)
+            }
+        }
+    }
+}
+
+/// `median [q1, q3]` of a cell's solved trials, counts whole or to one decimal, seconds to 3
+/// significant digits, shares to 2 decimals; `—` when none solved.
+fn quartile_cell(g: &Group, measure: PlanMeasure) -> String {
+    match g.plan_quartiles(measure) {
+        None => "—".into(),
+        Some((a, m, b)) => {
+            let f = |v: f64| match measure {
+                PlanMeasure::Actions | PlanMeasure::ActionsBefore => count(v),
+                PlanMeasure::MotionTime | PlanMeasure::MotionTimeBefore => sig(v, 3),
+                PlanMeasure::ShortcutStepShare => format!("{v:.2}"),
+            };
+            format!("{} [{}, {}]", f(m), f(a), f(b))
+        }
+    }
+}
+
 /// Step curve through the sorted solve points `xs` (one per solved trial) over `n` trials,
 /// starting at 0 and ending at `end`.
 fn step_curve(mut xs: Vec<f64>, n: u64, end: f64) -> Vec<CurvePoint> {
@@ -243,6 +305,12 @@ impl Group<'_> {
             return None;
         }
         self.trials.iter().filter(|r| r.first_solution_iteration.is_none()).map(|r| cost.of_unsolved_run(r)).min_by(f64::total_cmp)
+    }
+
+    /// Quartiles of a plan measure over the solved trials (`None` when none solved or the records
+    /// lack what the measure needs).
+    pub fn plan_quartiles(&self, measure: PlanMeasure) -> Option<(f64, f64, f64)> {
+        quartiles(self.trials.iter().filter(|r| r.solved).filter_map(|r| measure.of(r)))
     }
 
     /// Median number of actions of the shortcut plans among solved trials.
@@ -504,7 +572,30 @@ pub fn headline_markdown(records: &[TrialRecord]) -> String {
             );
         }
     }
+    out.push_str(&plan_quality_markdown(&all, &scenes(records), &configurations));
     out.push_str(&cells_markdown(&all, &scenes(records), &configurations));
+    out
+}
+
+/// Plan quality per scene and configuration, over solved trials: the written plan's actions and
+/// motion time, the search's first solution's, and the MuJoCo steps spent after the first
+/// solution over those spent to it, each `median [q1, q3]`.
+fn plan_quality_markdown(all: &[Group], scenes: &[String], configurations: &[&str]) -> String {
+    let mut out = String::from(
+        "Plan quality over solved trials, `median [first quartile, third quartile]`: actions and motion time (s, push and settle) of the plan written, \
+         then of the search's first solution before shortcutting, and the MuJoCo steps spent after the first solution (shortcutting and any improvement) \
+         over the steps the search took to it:\n\n",
+    );
+    let _ = writeln!(out, "| scene | configuration | actions | motion time (s) | first solution: actions | first solution: motion time (s) | steps after / steps to solution |");
+    let _ = writeln!(out, "| :-- | :-- | --: | --: | --: | --: | --: |");
+    for scene in scenes {
+        for &configuration in configurations {
+            let Some(g) = all.iter().find(|g| &g.scene == scene && g.configuration == configuration) else { continue };
+            let cells: Vec<String> = [PlanMeasure::Actions, PlanMeasure::MotionTime, PlanMeasure::ActionsBefore, PlanMeasure::MotionTimeBefore, PlanMeasure::ShortcutStepShare].into_iter().map(|m| quartile_cell(g, m)).collect();
+            let _ = writeln!(out, "| `{scene}` | `{configuration}` | {} |", cells.join(" | "));
+        }
+    }
+    out.push('\n');
     out
 }
 
@@ -617,7 +708,8 @@ fn caps_text(records: &[&TrialRecord]) -> String {
 /// A Markdown summary: per scene a table with one row per configuration — trials, success
 /// rate within each iteration budget `budgets` (those within the scene's largest budget, plus
 /// that budget) as `rate [low, high]` (95 % Wilson), median time to solution among solved
-/// trials, median plan length after shortcutting, median physics share and time-cap hits —
+/// trials, plan actions and motion time after shortcutting (median and quartiles), median
+/// physics share and time-cap hits —
 /// then the censored median-time ratios of the first configuration (in
 /// [`CONFIGURATION_ORDER`]) to each other one.
 pub fn summary_markdown(records: &[TrialRecord], budgets: &[u64]) -> String {
@@ -646,7 +738,7 @@ pub fn summary_markdown(records: &[TrialRecord], budgets: &[u64]) -> String {
         }
         let mut header = vec!["configuration".to_string(), "trials".into()];
         header.extend(cols.iter().map(|k| format!("success ≤ {k} it.")));
-        header.extend(["median time to solution (s)", "median plan length (actions)", "median physics share", "cap hit"].map(String::from));
+        header.extend(["median time to solution (s)", "plan actions", "plan motion time (s)", "median physics share", "cap hit"].map(String::from));
         let _ = writeln!(out, "| {} |", header.join(" | "));
         let align: Vec<&str> = header.iter().enumerate().map(|(i, _)| if i == 0 { ":--" } else { "--:" }).collect();
         let _ = writeln!(out, "| {} |", align.join(" | "));
@@ -660,14 +752,15 @@ pub fn summary_markdown(records: &[TrialRecord], budgets: &[u64]) -> String {
                 Some(t) => format!("{} ({}/{} solved)", sig(t, 3), g.solved(), g.n()),
                 None => "—".into(),
             });
-            row.push(g.median_plan_actions().map(count).unwrap_or_else(|| "—".into()));
+            row.push(quartile_cell(g, PlanMeasure::Actions));
+            row.push(quartile_cell(g, PlanMeasure::MotionTime));
             row.push(g.median_physics_share().map(|v| format!("{v:.2}")).unwrap_or_else(|| "—".into()));
             row.push(g.cap_hits().to_string());
             let _ = writeln!(out, "| {} |", row.join(" | "));
         }
         let _ = writeln!(
             out,
-            "\nSuccess: fraction of the trials whose first solution came within the budget, with its 95 % Wilson interval; trials stopped by a cap count as failures, interrupted unsolved trials are left out. Medians of time and plan length are over solved trials.\n"
+            "\nSuccess: fraction of the trials whose first solution came within the budget, with its 95 % Wilson interval; trials stopped by a cap count as failures, interrupted unsolved trials are left out. The median time is over solved trials; plan actions and motion time (push and settle, after shortcutting) are `median [first quartile, third quartile]` over solved trials.\n"
         );
         if gs.len() >= 2 {
             let _ = writeln!(out, "Ratios of censored median times to solution (unsolved trials count as slower than any solved one; the median is the time by which half of the trials had solved):\n");
@@ -686,6 +779,37 @@ pub fn summary_markdown(records: &[TrialRecord], budgets: &[u64]) -> String {
 pub(crate) mod tests {
     use super::*;
     use crate::bench::io::tests::sample;
+
+    #[test]
+    fn quartiles_interpolate_between_order_statistics() {
+        assert_eq!(quartiles([4.0, 1.0, 3.0, 2.0, 5.0]), Some((2.0, 3.0, 4.0)));
+        assert_eq!(quartiles([1.0, 2.0, 3.0, 4.0]), Some((1.75, 2.5, 3.25)));
+        assert_eq!(quartiles([7.0]), Some((7.0, 7.0, 7.0)));
+        assert_eq!(quartiles(Vec::<f64>::new()), None);
+        let v = [3.0, 9.0, 1.0, 4.0];
+        assert_eq!(quartiles(v).map(|q| q.1), median(v));
+    }
+
+    #[test]
+    fn plan_quality_table_shows_medians_and_quartiles_of_solved_trials() {
+        let mut records = Vec::new();
+        for (i, actions) in [10u64, 12, 14].into_iter().enumerate() {
+            let mut r = trial("slalom", "slice-rrt:learned", i as u32, Some(100));
+            r.plan_actions = actions;
+            r.plan_duration = actions as f64 * 0.5;
+            r.plan_actions_before_shortcut = 50;
+            r.plan_duration_before_shortcut = 30.0;
+            r.first_solution_mj_steps = Some(1000);
+            r.mj_steps = 1500;
+            records.push(r);
+        }
+        records.push(trial("slalom", "slice-rrt:learned", 3, None)); // unsolved: left out
+        records.push(trial("slalom", "slice-rrt:simple", 0, Some(200)));
+        let all = groups(&records);
+        let text = plan_quality_markdown(&all, &["slalom".to_string()], &["slice-rrt:learned", "slice-rrt:simple"]);
+        assert!(text.contains("| `slalom` | `slice-rrt:learned` | 12 [11, 13] | 6.00 [5.50, 6.50] | 50 [50, 50] | 30.0 [30.0, 30.0] | 0.50 [0.50, 0.50] |"), "{text}");
+        assert!(text.contains("| `slalom` | `slice-rrt:simple` |"), "{text}");
+    }
 
     /// A trial solved at `iteration` (time = iteration / 1000 s), or unsolved when `None`.
     pub(crate) fn trial(scene: &str, configuration: &str, trial: u32, iteration: Option<u64>) -> TrialRecord {
@@ -825,13 +949,13 @@ pub(crate) mod tests {
         let slalom = md.find("## Scene `slalom`").unwrap();
         assert!(abc < slalom);
         assert!(md[abc..slalom].contains("| configuration | trials | success ≤ 1000 it. | success ≤ 2000 it. | median time"), "{md}");
-        assert!(md[abc..slalom].contains("| `rrt` | 2 | 0.00 [0.00, 0.66] | 0.00 [0.00, 0.66] | — | — | 0.55 | 0 |"), "{md}");
+        assert!(md[abc..slalom].contains("| `rrt` | 2 | 0.00 [0.00, 0.66] | 0.00 [0.00, 0.66] | — | — | — | 0.55 | 0 |"), "{md}");
         let s = &md[slalom..];
         assert!(s.contains("success ≤ 1000 it. | success ≤ 5000 it. | success ≤ 10000 it. | median"), "{md}");
         assert!(!s.contains("20000"));
         // slice-rrt:learned is listed first.
-        let learned = s.find("| `slice-rrt:learned` | 2 | 0.50 [0.09, 0.91] | 1.00 [0.34, 1.00] | 1.00 [0.34, 1.00] | 2.40 (2/2 solved) | 5.5 | 0.55 | 0 |");
-        let rrt = s.find("| `rrt` | 2 | 0.00 [0.00, 0.66] | 0.00 [0.00, 0.66] | 0.50 [0.09, 0.91] | 6.00 (1/2 solved) | 5 | 0.55 | 0 |");
+        let learned = s.find("| `slice-rrt:learned` | 2 | 0.50 [0.09, 0.91] | 1.00 [0.34, 1.00] | 1.00 [0.34, 1.00] | 2.40 (2/2 solved) | 5.5 [5.2, 5.8] | 4.25 [4.25, 4.25] | 0.55 | 0 |");
+        let rrt = s.find("| `rrt` | 2 | 0.00 [0.00, 0.66] | 0.00 [0.00, 0.66] | 0.50 [0.09, 0.91] | 6.00 (1/2 solved) | 5 [5, 5] | 4.25 [4.25, 4.25] | 0.55 | 0 |");
         assert!(learned.is_some() && rrt.is_some() && learned < rrt, "{md}");
         assert!(s.contains("- slice-rrt:learned / rrt: censored median time to solution 0.800 s / 6.00 s = 0.133"), "{md}");
         assert_eq!(summary_markdown(&[], &[1000]), "No benchmark records.\n");

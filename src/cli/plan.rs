@@ -172,21 +172,34 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     let s = &result.stats;
     if !args.quiet {
         eprintln!(
-            "{} with {} guidance: {} after {} iterations ({:?}): {} actions ({} before shortcutting), {} propagations, {} nodes, {} slices, {:.2} s (physics {:.0}%); wrote {}",
+            "{} with {} guidance: {} after {} iterations ({}), {} propagations, {} nodes, {} slices, {:.2} s (physics {:.0}%)",
             plan.algorithm,
             plan.guidance,
             if result.solved { "solved" } else { "not solved" },
             s.iterations,
-            s.stop_reason,
-            s.plan_actions,
-            s.plan_actions_before_shortcut,
+            s.stop_reason.name(),
             s.propagations,
             s.nodes,
             s.slices,
             s.planning_time_s,
             100.0 * s.physics_time_s / s.planning_time_s.max(1e-12),
-            args.out.display()
         );
+        if result.solved {
+            let search = s.first_solution_mj_steps.unwrap_or(0);
+            let after = s.mj_steps.saturating_sub(search);
+            eprintln!(
+                "plan: {} actions, {:.1} s of motion (first solution {} actions, {:.1} s; shortcutting{} took {} MuJoCo steps, the search {}){}",
+                s.plan_actions,
+                s.plan_duration,
+                s.plan_actions_before_shortcut,
+                s.plan_duration_before_shortcut,
+                if s.improve_searches > 0 { " and improvement" } else { "" },
+                after,
+                search,
+                if s.shortcut.wall_cap_hit { "; the shortcut_time_s safety cap ended shortcutting, so this plan depends on the machine" } else { "" },
+            );
+        }
+        eprintln!("wrote {}", args.out.display());
     }
     Ok(if result.solved {
         Outcome::Success

@@ -84,7 +84,7 @@ pub struct PlanResult {
 }
 
 /// Runs the search loop of `algorithm` until a solution, a budget, or Ctrl-C.
-fn search_loop(algorithm: Algorithm, search: &mut Search, progress: &mut dyn Progress) {
+pub(crate) fn search_loop(algorithm: Algorithm, search: &mut Search, progress: &mut dyn Progress) {
     let mut j = 0;
     while !search.should_stop(j) {
         match algorithm {

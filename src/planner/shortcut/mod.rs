@@ -239,11 +239,14 @@ pub struct ShortcutStats {
 
 /// Runs the configured shortcutters in rounds (each takes what the previous one left) until
 /// a round changes nothing or the budget is spent. Returns the shortened plan.
-pub fn shortcut(search: &mut Search, start: &RestState, mut actions: Vec<EdgeStep>, budget_steps: u64, stats: &mut ShortcutStats, progress: &mut dyn Progress) -> Vec<EdgeStep> {
-    let passes = match Shortcutter::parse_list(&search.params.shortcutters) {
-        Ok(p) => p,
-        Err(_) => Vec::new(), // validated with the parameters
-    };
+pub fn shortcut(search: &mut Search, start: &RestState, actions: Vec<EdgeStep>, budget_steps: u64, stats: &mut ShortcutStats, progress: &mut dyn Progress) -> Vec<EdgeStep> {
+    // The list was validated with the parameters.
+    let passes = Shortcutter::parse_list(&search.params.shortcutters).unwrap_or_default();
+    shortcut_with(search, &passes, start, actions, budget_steps, stats, progress)
+}
+
+/// [`shortcut`] with the given shortcutters instead of the parameters' list.
+pub fn shortcut_with(search: &mut Search, passes: &[Shortcutter], start: &RestState, mut actions: Vec<EdgeStep>, budget_steps: u64, stats: &mut ShortcutStats, progress: &mut dyn Progress) -> Vec<EdgeStep> {
     let steps0 = search.sim.counters.mj_steps;
     let props0 = search.sim.counters.propagations;
     let mut budget = Budget::new(search, budget_steps, search.params.shortcut_time_s);
@@ -251,7 +254,7 @@ pub fn shortcut(search: &mut Search, start: &RestState, mut actions: Vec<EdgeSte
     const MAX_ROUNDS: usize = 4;
     for _round in 0..MAX_ROUNDS {
         let mut changed = false;
-        for &pass in &passes {
+        for &pass in passes {
             if budget.exhausted(search) || actions.is_empty() {
                 break;
             }
@@ -333,5 +336,123 @@ mod tests {
         assert!(Shortcutter::parse_list("").unwrap().is_empty());
         let e = Shortcutter::parse_list("steer,local").unwrap_err();
         assert!(e.contains("'local'"), "{e}");
+    }
+}
+
+/// Property tests over random plans and scenes: whatever the shortcutters do, the plan that
+/// comes out replays exactly from the start, reaches the goal, and is no longer and no slower
+/// than the plan that went in.
+#[cfg(test)]
+mod properties {
+    use super::*;
+    use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
+    use crate::physics::{MujocoPropagator, Propagator};
+    use crate::planner::{Guidance, PlannerParams, Silent};
+    use rand::{Rng, SeedableRng};
+    use std::sync::atomic::AtomicBool;
+
+    /// Re-propagates `actions` from `start` and checks that every rest state is reproduced
+    /// bit for bit; returns whether the last one reaches the goal.
+    fn replays_exactly(search: &mut Search, start: &RestState, actions: &[EdgeStep]) -> bool {
+        let mut state = start.clone();
+        for (i, a) in actions.iter().enumerate() {
+            let p = search.sim.propagate(&state, &a.action);
+            let end = p.outcome.unwrap_or_else(|e| panic!("action {i} became invalid on replay: {e}"));
+            assert_eq!(p.settle_steps, a.settle_steps, "action {i}: settle steps");
+            assert_eq!(end.qpos, a.end.qpos, "action {i}: rest state");
+            state = end;
+        }
+        search.scene.is_goal(&state.objects)
+    }
+
+    /// A random plan: a solution of the planner with random robot-only detours (valid random
+    /// controls) inserted at random places, re-propagated from the start and cut at the goal;
+    /// `None` when the detours lost the goal.
+    fn random_plan(search: &mut Search, start: &RestState, rng: &mut rand_chacha::ChaCha8Rng) -> Option<Vec<EdgeStep>> {
+        let (solved, node) = search.result_node();
+        assert!(solved, "the planner must solve the test scene");
+        let base = search.tree.path_to(node);
+        let mut plan: Vec<EdgeStep> = Vec::new();
+        let mut state = start.clone();
+        for old in &base {
+            if rng.gen_bool(0.3) {
+                // A detour: a random move and the move back (both dropped if either is invalid).
+                let v = search.limits.velocity;
+                let out = crate::guidance::Command { ctrl: [rng.gen_range(v[0][0]..=v[0][1]) * 0.5, rng.gen_range(v[1][0]..=v[1][1]) * 0.5, 0.0], duration: rng.gen_range(0.05..0.4) };
+                let back = crate::guidance::Command { ctrl: [-out.ctrl[0], -out.ctrl[1], 0.0], duration: out.duration };
+                if let Some(a) = step(search, &state, out, ActionKind::Random) {
+                    if let Some(b) = step(search, &a.end, back, ActionKind::Random) {
+                        state = b.end.clone();
+                        plan.push(a);
+                        plan.push(b);
+                    }
+                }
+            }
+            let s = replay_one(search, &state, old)?;
+            state = s.end.clone();
+            plan.push(s);
+            if search.scene.is_goal(&state.objects) {
+                return Some(plan);
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn shortcutters_never_lengthen_slow_down_or_invalidate_a_plan() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut checked = 0;
+        for (scene, seed) in [("scenes/push_one.xml", 1u64), ("scenes/push_one.xml", 2), ("scenes/slalom.xml", 1)] {
+            let loaded = crate::open_scene(&root.join(scene), &Default::default()).unwrap();
+            let mut sim = MujocoPropagator::new(&loaded, Default::default());
+            let mut generator = SimpleGenerator::new(loaded.scene.robot.push_face);
+            let mut policy = SimplePolicy;
+            let params = PlannerParams { iterations: 3000, time_limit_s: 0.0, shortcut_time_s: 0.0, ..Default::default() };
+            let stop = AtomicBool::new(false);
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
+            let mut search = Search::new(&mut sim, guidance, &params, seed, &stop);
+            crate::planner::search_loop(crate::planner::Algorithm::SliceRrt, &mut search, &mut Silent);
+            let start = search.tree.nodes[0].state.clone();
+            for _ in 0..4 {
+                let Some(input) = random_plan(&mut search, &start, &mut rng) else { continue };
+                for list in ["carry", "steer", "oracle", "naive", "carry,steer,oracle,naive"] {
+                    let passes = Shortcutter::parse_list(list).unwrap();
+                    let mut stats = ShortcutStats::default();
+                    let output = shortcut_with(&mut search, &passes, &start, input.clone(), 200_000, &mut stats, &mut Silent);
+                    assert!(output.len() <= input.len(), "{scene} {list}: {} -> {} actions", input.len(), output.len());
+                    assert!(motion_steps(&output) <= motion_steps(&input), "{scene} {list}: slower");
+                    assert!(replays_exactly(&mut search, &start, &output), "{scene} {list}: the goal is lost");
+                    assert!(stats.mj_steps <= stats.budget_steps + 20_000, "{scene} {list}: {} steps for a budget of {}", stats.mj_steps, stats.budget_steps);
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked >= 10, "only {checked} random plans kept the goal");
+    }
+
+    #[test]
+    fn a_plan_that_is_already_short_stays_as_it_is() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let loaded = crate::open_scene(&root.join("scenes/push_one.xml"), &Default::default()).unwrap();
+        let mut sim = MujocoPropagator::new(&loaded, Default::default());
+        let mut generator = SimpleGenerator::new(loaded.scene.robot.push_face);
+        let mut policy = SimplePolicy;
+        let params = PlannerParams { iterations: 3000, time_limit_s: 0.0, shortcut_time_s: 0.0, ..Default::default() };
+        let stop = AtomicBool::new(false);
+        let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
+        let mut search = Search::new(&mut sim, guidance, &params, 1, &stop);
+        crate::planner::search_loop(crate::planner::Algorithm::SliceRrt, &mut search, &mut Silent);
+        let start = search.tree.nodes[0].state.clone();
+        let (_, node) = search.result_node();
+        let found = search.tree.path_to(node);
+        let once = shortcut(&mut search, &start, found, 400_000, &mut ShortcutStats::default(), &mut Silent);
+        let mut stats = ShortcutStats::default();
+        let twice = shortcut(&mut search, &start, once.clone(), 400_000, &mut stats, &mut Silent);
+        assert_eq!(twice.len(), once.len());
+        for (a, b) in twice.iter().zip(&once) {
+            assert_eq!((a.action, a.settle_steps, &a.end.qpos), (b.action, b.settle_steps, &b.end.qpos));
+        }
+        assert!(stats.accepted.iter().all(|(_, n)| *n == 0), "{:?}", stats.accepted);
     }
 }
