@@ -78,6 +78,9 @@ pub struct Search<'a> {
     stop: &'a AtomicBool,
     /// A step counter value at which the loop stops (anytime improvement's re-searches).
     step_cap_until: Option<u64>,
+    /// While set, no propagation starts that could end past this step counter value (its push
+    /// and the longest settling): shortcutting's budget, kept to the step.
+    pub propagation_cap: Option<u64>,
     started: Instant,
 }
 
@@ -102,6 +105,7 @@ impl<'a> Search<'a> {
             best,
             stop,
             step_cap_until: None,
+            propagation_cap: None,
             started: Instant::now(),
         }
     }
@@ -205,6 +209,12 @@ impl<'a> Search<'a> {
     /// Propagates one action from `state`; the rest state or `None` when it is invalid.
     pub fn propagate(&mut self, state: &RestState, command: Command) -> Option<(Action, u32, RestState)> {
         let action = Action::from_duration(command.ctrl, command.duration, self.timestep());
+        if let Some(cap) = self.propagation_cap {
+            let most = action.push_steps as u64 + self.sim.settle_limit() as u64;
+            if self.sim.counters.mj_steps.saturating_add(most) > cap {
+                return None;
+            }
+        }
         let t = Instant::now();
         let p = self.sim.propagate(state, &action);
         self.stats.physics_time_s += t.elapsed().as_secs_f64();

@@ -29,7 +29,7 @@
 
 use super::{furthest_first, is_improvement, line_is_clear, line_is_free, steer_chain, Budget, Touch};
 use crate::geometry::Pose2;
-use crate::physics::RestState;
+use crate::physics::{Contact, Propagator, RestState};
 use crate::planner::context::Search;
 use crate::planner::tree::EdgeStep;
 
@@ -233,7 +233,7 @@ const MOST_VIAS: usize = 48;
 
 /// A route for the robot alone from where it is in `cur` to grasp pose `grasp`: poses to steer
 /// through in turn. No line touches an object (a grasp stands clear of its object, as the
-/// generators' states do). Tried in order: straight to the grasp; through a stand-off pose
+/// generators' states do), except that the first may leave the object the robot touches now. Tried in order: straight to the grasp; through a stand-off pose
 /// `STAND_OFF` (or half that, near the workspace's edge) behind the grasp, closing in along its
 /// facing; each also after first backing off `STAND_OFF` straight back (out of a grasp the
 /// robot holds now); then through one via pose before the stand-off, with or without backing off, the shortest detours first of a grid over
@@ -243,10 +243,16 @@ fn route(search: &mut Search, cur: &RestState, grasp: &Pose2) -> Option<Vec<Pose
     let back_off = start.compose(&Pose2::new(-STAND_OFF, 0.0, 0.0));
     // Near the workspace's edge a full stand-off may lie outside it: then a half one.
     let stand_offs = [STAND_OFF, 0.5 * STAND_OFF].map(|d| grasp.compose(&Pose2::new(-d, 0.0, 0.0)));
+    // The first line may leave an object the robot touches now (it held it); no other line
+    // touches any object.
+    let leaving = match search.sim.robot_contact(cur, &start) {
+        Contact::Object(i) => Touch::Only(i),
+        _ => Touch::Nothing,
+    };
     let free = |search: &mut Search, route: &[Pose2]| {
         let mut a = start;
-        route.iter().all(|b| {
-            let ok = line_is_free(search, cur, &a, b, Touch::Nothing);
+        route.iter().enumerate().all(|(k, b)| {
+            let ok = line_is_free(search, cur, &a, b, if k == 0 { leaving } else { Touch::Nothing });
             a = *b;
             ok
         })

@@ -95,7 +95,9 @@ pub fn is_improvement(candidate: &[EdgeStep], current: &[EdgeStep], cost: PlanCo
 
 /// A budget of MuJoCo steps (the step counter's value at which to stop), plus the wall-clock
 /// safety cap that only binds when something is wrong (it makes results machine dependent,
-/// so a plan's stats record when it bit).
+/// so a plan's stats record when it bit). While shortcutting runs, the search's
+/// `propagation_cap` holds the budget too, so that no propagation can end past it: the budget
+/// is never exceeded, by any step.
 pub struct Budget {
     until_steps: u64,
     deadline: Option<Instant>,
@@ -110,7 +112,8 @@ impl Budget {
 
     /// Whether no more may be spent: steps used up, Ctrl-C, or the wall-clock cap.
     pub fn exhausted(&mut self, search: &Search) -> bool {
-        if search.sim.counters.mj_steps >= self.until_steps || search.interrupted() {
+        let most = search.limits.duration[1] / search.timestep() + search.sim.settle_limit() as f64;
+        if search.sim.counters.mj_steps as f64 + most > self.until_steps as f64 || search.interrupted() {
             return true;
         }
         if self.deadline.is_some_and(|d| Instant::now() >= d) {
@@ -251,6 +254,7 @@ pub fn shortcut_with(search: &mut Search, passes: &[Shortcutter], start: &RestSt
     let props0 = search.sim.counters.propagations;
     let mut budget = Budget::new(search, budget_steps, search.params.shortcut_time_s);
     stats.budget_steps += budget_steps;
+    search.propagation_cap = Some(budget.until_steps);
     const MAX_ROUNDS: usize = 4;
     for _round in 0..MAX_ROUNDS {
         let mut changed = false;
@@ -276,6 +280,7 @@ pub fn shortcut_with(search: &mut Search, passes: &[Shortcutter], start: &RestSt
             break;
         }
     }
+    search.propagation_cap = None;
     stats.mj_steps += search.sim.counters.mj_steps - steps0;
     stats.propagations += search.sim.counters.propagations - props0;
     stats.wall_cap_hit |= budget.wall_cap_hit;
@@ -423,7 +428,7 @@ mod properties {
                     assert!(output.len() <= input.len(), "{scene} {list}: {} -> {} actions", input.len(), output.len());
                     assert!(motion_steps(&output) <= motion_steps(&input), "{scene} {list}: slower");
                     assert!(replays_exactly(&mut search, &start, &output), "{scene} {list}: the goal is lost");
-                    assert!(stats.mj_steps <= stats.budget_steps + 20_000, "{scene} {list}: {} steps for a budget of {}", stats.mj_steps, stats.budget_steps);
+                    assert!(stats.mj_steps <= stats.budget_steps, "{scene} {list}: {} steps for a budget of {}", stats.mj_steps, stats.budget_steps);
                     checked += 1;
                 }
             }
