@@ -19,6 +19,7 @@ import unittest
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 
 from nudge_train import data as D  # noqa: E402
@@ -196,6 +197,12 @@ class EndToEnd(unittest.TestCase):
             self.assertTrue(os.path.isfile(os.path.join(out, f)), f)
         with open(os.path.join(out, "model.json")) as fh:
             self.assertEqual(json.load(fh)["data"]["sha256"], D.sha256_file(DATA))
+        # a data file inside the checkout is named relative to it, one outside as given
+        self.assertEqual(pipeline._repo_relative(os.path.join(REPO, "data", "x.npz")), os.path.join("data", "x.npz"))
+        self.assertEqual(pipeline._repo_relative("/elsewhere/x.npz"), "/elsewhere/x.npz")
+        for robot in ("gripper", "disk"):
+            with open(os.path.join(REPO, "models", robot, "model.json")) as fh:
+                self.assertFalse(os.path.isabs(json.load(fh)["data"]["path"]), robot)
         for name, err in model["onnx_check"]["max_error"].items():
             self.assertLess(err, 1e-5, name)
         # the files load in onnxruntime and take any batch size; outputs respect the contract

@@ -43,6 +43,16 @@ def goal_range(summary, cfg, override_translation=None, override_rotation=None):
                       "(> 1 mm), clipped to [0.02, cap]" if override_translation is None else "command line"}
 
 
+def _repo_relative(path: str) -> str:
+    """The data file's path relative to the nudge checkout when it lies inside it (so that a
+    model.json names the same file on every machine, with its sha256 beside it), else as given."""
+    repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    full = os.path.abspath(path)
+    if os.path.commonpath([repo, full]) == repo:
+        return os.path.relpath(full, repo)
+    return path
+
+
 def run(data_path, out_dir, profile="full", seed=0, temperature=None, max_translation=None,
         max_rotation=None, yaw_offset=None, log=None, distance_weights=None):
     t_start = time.time()
@@ -163,7 +173,7 @@ def _run(data_path, out_dir, profile, seed, temperature, max_translation, max_ro
         "format": FORMAT,
         "created_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "robot": robot,
-        "data": {"path": ds.path, "sha256": ds.sha256, "rows": ds.rows, "valid_rows": ds.n,
+        "data": {"path": _repo_relative(ds.path), "sha256": ds.sha256, "rows": ds.rows, "valid_rows": ds.n,
                  "moved_fraction": summ["moved_fraction"], "meta": ds.meta, "notes": ds.notes},
         "frames": "All poses, displacements and velocities are in the object's current body frame "
                   "(object at the origin, yaw 0). Yaw in radians, lengths in metres, mass in kg, time in s.",
