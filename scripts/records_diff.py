@@ -4,9 +4,10 @@
 
 A trial's search is a function of its seed, its settings and its caps, so two runs of the same
 trial, on any machines, must agree on the fields below. Wall-clock fields differ by machine and
-load, and so may everything after the first solution: shortcutting has a wall-clock bound
-(`shortcut_time_s`), which bounds the plan after shortcutting and the run's total steps and
-propagations. Trials are matched by (scene, configuration, trial); interrupted trials are
+load. Everything after the first solution is left out too: shortcutting is bounded by MuJoCo
+steps and so is the same on any machine, but records made with another version of the
+shortcutters (or before their step budget, when a wall-clock bound ended them) differ there
+while their searches agree. Trials are matched by (scene, configuration, trial); interrupted trials are
 skipped. Caps are not compared: a trial that no cap stopped runs the same under any caps (which
 is how scripts/study_step_cap.py carries records over). Not compared either: trials the time cap
 stopped in either file (where a wall-clock cap stops depends on the machine), and trials a step
