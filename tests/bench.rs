@@ -419,6 +419,41 @@ fn the_study_scripts_read_real_records() {
     assert_eq!(script("records_diff.py", &[&file, &other.display().to_string()]).code, 2);
 }
 
+#[test]
+fn plan_quality_compares_two_record_files_cell_by_cell() {
+    let r = reference();
+    let t = TempDir::new("plan-quality");
+    let after = r.file.display().to_string();
+    // "Before": the same trials with 10 more actions each.
+    let mut longer = r.raw.clone();
+    for x in longer.iter_mut() {
+        x["plan_actions"] = Value::from(x["plan_actions"].as_u64().unwrap() + 10);
+    }
+    let before = t.join("before.jsonl");
+    std::fs::write(&before, longer.iter().map(|x| format!("{x}\n")).collect::<String>()).unwrap();
+    let out = script("plan_quality.py", &[&before.display().to_string(), &after]);
+    assert_eq!(out.code, 0, "{out:?}");
+    let solved: Vec<f64> = r.raw.iter().filter(|x| x["configuration"] == "slice-rrt:simple" && x["solved"] == true).map(|x| x["plan_actions"].as_f64().unwrap()).collect();
+    let row = out.stdout.lines().find(|l| l.starts_with("| `push_one` | `slice-rrt:simple` |")).unwrap_or_else(|| panic!("{out:?}"));
+    let cells: Vec<&str> = row.split(" | ").collect();
+    assert_eq!(cells[2], format!("{n}/{TRIALS} / {n}/{TRIALS}", n = solved.len()), "{row}");
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        let m = v.len() / 2;
+        if v.len() % 2 == 1 { v[m] } else { (v[m - 1] + v[m]) / 2.0 }
+    };
+    let m_after = median(&mut solved.clone());
+    assert!(cells[3].starts_with(&format!("{:.0} [", m_after + 10.0)), "{row}");
+    assert!(cells[4].starts_with(&format!("{m_after:.0} [")), "{row}");
+    // rrt is not slice-rrt: no row unless asked for.
+    assert!(!out.stdout.contains("`rrt`"), "{out:?}");
+    assert!(script("plan_quality.py", &[&after, &after, "--algorithm", "rrt"]).stdout.contains("`rrt`"));
+    // Bad input: exit 2.
+    std::fs::write(t.join("bad.jsonl"), "not json\n").unwrap();
+    assert_eq!(script("plan_quality.py", &[&t.join("bad.jsonl").display().to_string(), &after]).code, 2);
+    assert_eq!(script("plan_quality.py", &[&after]).code, 2);
+}
+
 // ---------------------------------------------------------------------------------------------
 // bad input: exit 2, one line naming what is wrong, no trial run
 
