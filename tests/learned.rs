@@ -171,3 +171,27 @@ fn bench_guidance_reports_every_batch_size_as_json() {
         assert!(r["median_us_per_call"].as_f64().unwrap() > 0.0 && r["mean_us_per_sample"].as_f64().unwrap() > 0.0, "{r}");
     }
 }
+
+#[test]
+fn every_shipped_model_matches_the_codes_input_layout_and_its_robot() {
+    // models/<robot>/model.json must describe the graphs the code feeds (input names and
+    // widths, output widths) and be trained for the robot of the scenes that use it: loading
+    // checks both, and a query runs each network once at the planner's batch sizes.
+    for (robot, scene) in [("gripper", "scenes/slalom.xml"), ("disk", "scenes/slalom_disk.xml")] {
+        let loaded = nudge::open_scene(Path::new(scene), &Default::default()).unwrap();
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
+        let dir = nudge::guidance::onnx::find_for_robot(&root, &loaded.scene).unwrap_or_else(|| panic!("no shipped model for the robot of {scene}"));
+        assert_eq!(dir.file_name().unwrap(), robot, "{scene}");
+        let (mut generator, mut policy) = nudge::guidance::onnx::load(&dir, &loaded.scene).unwrap_or_else(|e| panic!("models/{robot}: {e}"));
+        let (object, at) = (&loaded.scene.objects[0], loaded.scene.start_objects[0]);
+        let query = nudge::guidance::ObjectQuery { object: at, desired: nudge::geometry::Pose2::new(at.x + 0.3, at.y, 0.0), properties: &object.properties };
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1);
+        use nudge::guidance::{Generator, Policy};
+        let samples = generator.sample_many(&query, 5, &mut rng);
+        assert_eq!(samples.len(), 5);
+        assert!(samples.iter().all(|s| s.is_finite()), "models/{robot}: {samples:?}");
+        let limits = nudge::guidance::ActionLimits { velocity: loaded.scene.robot.velocity_limits, duration: [0.05, 0.6] };
+        let c = policy.action(&samples[0], &query, &limits);
+        assert!(c.ctrl.iter().all(|v| v.is_finite()) && c.duration.is_finite(), "models/{robot}: {c:?}");
+    }
+}
