@@ -199,10 +199,10 @@ class EndToEnd(unittest.TestCase):
             self.assertEqual(json.load(fh)["data"]["sha256"], D.sha256_file(DATA))
         # a data file inside the checkout is named relative to it, one outside as given
         self.assertEqual(pipeline._repo_relative(os.path.join(REPO, "data", "x.npz")), os.path.join("data", "x.npz"))
-        self.assertEqual(pipeline._repo_relative("/elsewhere/x.npz"), "/elsewhere/x.npz")
-        for robot in ("gripper", "disk"):
-            with open(os.path.join(REPO, "models", robot, "model.json")) as fh:
-                self.assertFalse(os.path.isabs(json.load(fh)["data"]["path"]), robot)
+        self.assertEqual(pipeline._repo_relative("/elsewhere/x.npz"), "x.npz")
+        for folder in ("models/gripper", "models/disk", "tests/fixtures/model_tiny"):
+            with open(os.path.join(REPO, folder, "model.json")) as fh:
+                self.assertFalse(os.path.isabs(json.load(fh)["data"]["path"]), folder)
         for name, err in model["onnx_check"]["max_error"].items():
             self.assertLess(err, 1e-5, name)
         # the files load in onnxruntime and take any batch size; outputs respect the contract

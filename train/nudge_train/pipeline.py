@@ -44,13 +44,14 @@ def goal_range(summary, cfg, override_translation=None, override_rotation=None):
 
 
 def _repo_relative(path: str) -> str:
-    """The data file's path relative to the nudge checkout when it lies inside it (so that a
-    model.json names the same file on every machine, with its sha256 beside it), else as given."""
+    """The data file's path relative to the nudge checkout when it lies inside it, else its file
+    name alone: a model.json names its data the same way on every machine (the sha256 beside it
+    identifies the file), never by a folder of the machine that trained it."""
     repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     full = os.path.abspath(path)
     if os.path.commonpath([repo, full]) == repo:
         return os.path.relpath(full, repo)
-    return path
+    return os.path.basename(full)
 
 
 def run(data_path, out_dir, profile="full", seed=0, temperature=None, max_translation=None,
