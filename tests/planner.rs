@@ -227,6 +227,17 @@ fn bad_planning_input_exits_2_with_its_own_message() {
 }
 
 #[test]
+fn a_shortcut_safety_cap_too_large_for_the_clock_is_no_cap() {
+    let dir = TempDir::new("planner-huge-cap");
+    for cap in ["1e300", "1.7976931348623157e308"] {
+        let out = dir.join("h.json");
+        let o = plan("scenes/push_one.xml", "slice-rrt", 1, &out, &["--iterations", "1500", "--param", &format!("shortcut_time_s={cap}")]);
+        assert_eq!(o.status.code(), Some(0), "{cap}: {}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(read_json(&out)["stats"]["shortcut"]["wall_cap_hit"], false);
+    }
+}
+
+#[test]
 fn config_file_sets_parameters() {
     let dir = TempDir::new("planner-config");
     let cfg = dir.join("p.toml");

@@ -106,11 +106,13 @@ pub struct Budget {
 
 impl Budget {
     pub fn new(search: &Search, steps: u64, wall_cap_s: f64) -> Budget {
-        let deadline = (wall_cap_s > 0.0).then(|| Instant::now() + std::time::Duration::from_secs_f64(wall_cap_s));
+        // A cap too large for the clock is no cap.
+        let deadline = if wall_cap_s > 0.0 { std::time::Duration::try_from_secs_f64(wall_cap_s).ok().and_then(|d| Instant::now().checked_add(d)) } else { None };
         Budget { until_steps: search.sim.counters.mj_steps.saturating_add(steps), deadline, wall_cap_hit: false }
     }
 
-    /// Whether no more may be spent: steps used up, Ctrl-C, or the wall-clock cap.
+    /// Whether no more may be spent: fewer steps left than the longest action can take (its
+    /// longest push and settling), Ctrl-C, or the wall-clock cap.
     pub fn exhausted(&mut self, search: &Search) -> bool {
         let most = search.limits.duration[1] / search.timestep() + search.sim.settle_limit() as f64;
         if search.sim.counters.mj_steps as f64 + most > self.until_steps as f64 || search.interrupted() {
