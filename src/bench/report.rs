@@ -313,11 +313,6 @@ impl Group<'_> {
         quartiles(self.trials.iter().filter(|r| r.solved).filter_map(|r| measure.of(r)))
     }
 
-    /// Median number of actions of the shortcut plans among solved trials.
-    pub fn median_plan_actions(&self) -> Option<f64> {
-        median(self.trials.iter().filter(|r| r.solved).map(|r| r.plan_actions as f64))
-    }
-
     /// Median physics share over all counted trials.
     pub fn median_physics_share(&self) -> Option<f64> {
         median(self.trials.iter().map(|r| r.physics_share))
@@ -896,7 +891,7 @@ pub(crate) mod tests {
         assert_eq!(g.median_time_to_solution(), Some(2.0));
         // 3 of 5 solved: the 3rd smallest time.
         assert_eq!(g.censored_median_time(), Some(3.0));
-        assert_eq!(g.median_plan_actions(), Some(6.0)); // 5, 6, 8
+        assert_eq!(g.plan_quartiles(PlanMeasure::Actions).map(|q| q.1), Some(6.0)); // 5, 6, 8
         assert_eq!(g.median_physics_share(), Some(0.5 + 0.1 * 2.0));
         assert_eq!(g.exit_reasons(), "solved 3, iterations 1, time_limit 1");
         assert_eq!(median([4.0, 1.0, 3.0, 2.0]), Some(2.5));

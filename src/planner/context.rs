@@ -117,9 +117,13 @@ impl<'a> Search<'a> {
 
     /// Takes the tree (with its solution and closest node) out, for [`Search::restore_tree`].
     pub fn take_tree(&mut self) -> (Tree, Option<usize>, (f64, usize)) {
-        let root = self.tree.nodes[0].state.clone();
-        let fresh = Tree::new(root, MOVED_TOLERANCE, self.params.object_yaw_weight, self.params.robot_yaw_weight);
+        let fresh = self.fresh_tree();
         (std::mem::replace(&mut self.tree, fresh), self.solution, self.best)
+    }
+
+    /// An empty tree at the start state (the root every tree of this search has).
+    fn fresh_tree(&self) -> Tree {
+        Tree::new(self.tree.nodes[0].state.clone(), MOVED_TOLERANCE, self.params.object_yaw_weight, self.params.robot_yaw_weight)
     }
 
     pub fn restore_tree(&mut self, (tree, solution, best): (Tree, Option<usize>, (f64, usize))) {
@@ -132,10 +136,10 @@ impl<'a> Search<'a> {
     /// A fresh search from the start state with its own random stream, stopping when the step
     /// counter reaches `until_steps` (anytime improvement). Statistics keep accumulating.
     pub fn restart(&mut self, seed: u64, until_steps: u64) {
-        let root = self.tree.nodes[0].state.clone();
-        self.best = (self.scene.goal_distance(&root.objects), 0);
-        self.solution = self.scene.is_goal(&root.objects).then_some(0);
-        self.tree = Tree::new(root, MOVED_TOLERANCE, self.params.object_yaw_weight, self.params.robot_yaw_weight);
+        self.tree = self.fresh_tree();
+        let root = &self.tree.nodes[0].state.objects;
+        self.best = (self.scene.goal_distance(root), 0);
+        self.solution = self.scene.is_goal(root).then_some(0);
         self.rng = ChaCha8Rng::seed_from_u64(seed);
         self.step_cap_until = Some(until_steps);
     }
