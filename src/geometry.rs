@@ -91,6 +91,14 @@ pub fn se2_distance(a: &Pose2, b: &Pose2, yaw_weight: f64) -> f64 {
     (dx * dx + dy * dy + dyaw * dyaw).sqrt()
 }
 
+/// Distance from point `p` to the segment from `a` to `b`.
+pub fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = dx * dx + dy * dy;
+    let f = if len2 > 0.0 { (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    (p[0] - a[0] - f * dx).hypot(p[1] - a[1] - f * dy)
+}
+
 /// An axis-aligned rectangle in some frame, given by its centre and half-extents.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Rect {
@@ -123,6 +131,15 @@ pub fn yaw_of_quat(q: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn point_segment_distance_measures_to_the_nearest_point_of_the_segment() {
+        use super::point_segment_distance as d;
+        assert!((d([0.5, 0.3], [0.0, 0.0], [1.0, 0.0]) - 0.3).abs() < 1e-12);
+        assert!((d([2.0, 0.0], [0.0, 0.0], [1.0, 0.0]) - 1.0).abs() < 1e-12);
+        assert!((d([-3.0, 4.0], [0.0, 0.0], [1.0, 0.0]) - 5.0).abs() < 1e-12);
+        assert!((d([1.0, 1.0], [0.0, 0.0], [0.0, 0.0]) - 2f64.sqrt()).abs() < 1e-12);
+    }
+
     use super::*;
 
     #[test]

@@ -269,6 +269,9 @@ pub fn replay(plan: &Plan, plan_path: &Path, loaded: &LoadedScene) -> Result<Rep
     })
 }
 
+/// A replayed qpos must match the plan's to this (guide part 2).
+pub const REPLAY_TOLERANCE: f64 = 1e-9;
+
 /// Objects moved by more than this between two rest states make an action a transfer (m, rad).
 pub const MOVED_TOLERANCE: f64 = 1e-3;
 

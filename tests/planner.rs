@@ -249,3 +249,54 @@ fn config_file_sets_parameters() {
     assert_eq!(p["stats"]["params"]["goal_bias"], 0.5);
     assert_eq!(p["stats"]["iterations"], 3);
 }
+
+#[test]
+fn nudge_shortcut_shortens_a_written_plan_and_its_result_replays() {
+    let dir = TempDir::new("planner-shortcut-command");
+    let raw = dir.join("raw.json");
+    let o = plan("scenes/slalom.xml", "slice-rrt", 1, &raw, &["--param", "shortcutters=none"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let short = dir.join("short.json");
+    let run = |out: &Path| Command::new(bin()).arg("shortcut").arg(&raw).arg("--out").arg(out).arg("--quiet").output().unwrap();
+    let s = run(&short);
+    assert_eq!(s.status.code(), Some(0), "{}", String::from_utf8_lossy(&s.stderr));
+    let (before, after) = (read_json(&raw), read_json(&short));
+    let n = |p: &serde_json::Value| p["actions"].as_array().unwrap().len();
+    assert!(n(&after) < n(&before), "{} -> {} actions", n(&before), n(&after));
+    assert_eq!(after["stats"]["plan_actions_before_shortcut"].as_u64(), Some(n(&before) as u64));
+    let budget = after["stats"]["shortcut"]["budget_steps"].as_u64().unwrap();
+    assert_eq!(budget, before["stats"]["first_solution_mj_steps"].as_u64().unwrap(), "the default budget is one search's steps");
+    assert!(after["stats"]["shortcut"]["mj_steps"].as_u64().unwrap() <= budget);
+    let r = Command::new(bin()).arg("replay").arg(&short).output().unwrap();
+    assert_eq!(r.status.code(), Some(0), "{}", String::from_utf8_lossy(&r.stdout));
+    // The same plan and seed give the same shortcut plan.
+    let again = dir.join("again.json");
+    assert_eq!(run(&again).status.code(), Some(0));
+    assert_eq!(without_wall_clock(read_json(&again))["actions"], without_wall_clock(after)["actions"]);
+}
+
+#[test]
+fn nudge_shortcut_refuses_a_plan_that_does_not_reach_the_goal_or_does_not_reproduce() {
+    let dir = TempDir::new("planner-shortcut-bad");
+    let raw = dir.join("raw.json");
+    assert_eq!(plan("scenes/push_one.xml", "slice-rrt", 1, &raw, &["--param", "shortcutters=none"]).status.code(), Some(0));
+    let mut p = read_json(&raw);
+    let one_line = |path: &Path, needle: &str| {
+        let o = Command::new(bin()).arg("shortcut").arg(path).arg("--out").arg(dir.join("x.json")).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains(&path.display().to_string()) && err.contains(needle), "{err}");
+    };
+    // Cut before the goal.
+    let mut cut = p.clone();
+    cut["actions"].as_array_mut().unwrap().truncate(1);
+    let cut_path = dir.join("cut.json");
+    std::fs::write(&cut_path, serde_json::to_string(&cut).unwrap()).unwrap();
+    one_line(&cut_path, "does not bring every target into its goal");
+    // A rest state that the physics does not give.
+    p["actions"][0]["qpos"][0] = serde_json::json!(p["actions"][0]["qpos"][0].as_f64().unwrap() + 0.01);
+    let bent = dir.join("bent.json");
+    std::fs::write(&bent, serde_json::to_string(&p).unwrap()).unwrap();
+    one_line(&bent, "actions[0] does not come to rest where the plan says");
+}

@@ -10,6 +10,7 @@ mod physics_args;
 mod plan;
 mod render;
 mod replay;
+mod shortcut;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -49,6 +50,8 @@ pub enum Command {
     BenchGuidance(bench_guidance::BenchGuidanceArgs),
     /// Draw a scene or a plan top-down (.svg, .png, or an animated .gif of a plan).
     Render(render::RenderArgs),
+    /// Shortcut a written plan (one planned with `shortcutters=none`, say) within a step budget.
+    Shortcut(shortcut::ShortcutArgs),
     /// Re-simulate a plan and check that it reproduces (to 1e-9) and reaches every goal.
     Replay(replay::ReplayArgs),
 }
@@ -65,5 +68,6 @@ pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
         Command::Bench(a) => bench::run(a),
         Command::EvalGuidance(a) => eval_guidance::run(a),
         Command::Render(a) => render::run(a),
+        Command::Shortcut(a) => shortcut::run(a),
     }
 }

@@ -3,8 +3,7 @@ use clap::Args;
 use nudge::plan::{self, Plan};
 use std::path::PathBuf;
 
-/// A replayed qpos must match the plan's to this (guide part 2).
-pub const REPLAY_TOLERANCE: f64 = 1e-9;
+pub use nudge::plan::REPLAY_TOLERANCE;
 
 #[derive(Args, Debug)]
 pub struct ReplayArgs {

@@ -146,6 +146,80 @@ pub fn plan<'a>(
     PlanResult { solved, actions, stats: search.stats }
 }
 
+/// Why an existing plan cannot be shortcut.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ReplanError {
+    /// Action `index` is invalid when propagated from the state before it (its message).
+    Invalid { index: usize, message: String },
+    /// Action `index` comes to rest at another state than the plan recorded (largest qpos
+    /// deviation): the plan was made with other physics or propagation settings.
+    Diverges { index: usize, deviation: f64 },
+    /// The plan does not bring every target into its goal.
+    Unsolved,
+}
+
+impl std::fmt::Display for ReplanError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ReplanError::Invalid { index, message } => write!(f, "actions[{index}] is invalid when propagated: {message}"),
+            ReplanError::Diverges { index, deviation } => write!(f, "actions[{index}] does not come to rest where the plan says (qpos deviates by {deviation:.3e}); was it made with other physics settings?"),
+            ReplanError::Unsolved => write!(f, "the plan does not bring every target into its goal, so there is nothing to shortcut"),
+        }
+    }
+}
+
+/// Shortcuts an existing solution: `actions` (control, push steps, recorded rest qpos and
+/// kind) are propagated from the scene's start state as the planner would, checked against the
+/// recorded rest states, and then shortcut within `budget_steps` MuJoCo steps with the given
+/// guidance (the oracle and carry shortcutters query it). The same plan, parameters and seed
+/// give the same result.
+#[allow(clippy::too_many_arguments)]
+pub fn shortcut_existing<'a>(
+    sim: &'a mut MujocoPropagator,
+    guidance: Guidance<'a>,
+    params: &'a PlannerParams,
+    seed: u64,
+    stop: &'a AtomicBool,
+    actions: &[(crate::physics::Action, crate::plan::ActionKind, Vec<f64>)],
+    budget_steps: u64,
+    progress: &mut dyn Progress,
+) -> Result<PlanResult, ReplanError> {
+    use crate::physics::Propagator;
+    let started = std::time::Instant::now();
+    let mut search = Search::new(sim, guidance, params, seed, stop);
+    let start = search.tree.nodes[0].state.clone();
+    let mut state = start.clone();
+    let mut path = Vec::with_capacity(actions.len());
+    for (index, (action, kind, qpos)) in actions.iter().enumerate() {
+        let p = search.sim.propagate(&state, action);
+        let end = p.outcome.map_err(|e| ReplanError::Invalid { index, message: e.to_string() })?;
+        let deviation = end.qpos.iter().zip(qpos).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        if !(deviation <= crate::plan::REPLAY_TOLERANCE) || end.qpos.len() != qpos.len() {
+            return Err(ReplanError::Diverges { index, deviation });
+        }
+        path.push(EdgeStep { action: *action, kind: *kind, settle_steps: p.settle_steps, end: end.clone() });
+        state = end;
+    }
+    if !search.scene.is_goal(&state.objects) {
+        return Err(ReplanError::Unsolved);
+    }
+    let dt = search.timestep();
+    let seconds = |a: &[EdgeStep]| motion_steps(a) as f64 * dt;
+    search.stats.plan_actions_before_shortcut = path.len();
+    search.stats.plan_duration_before_shortcut = seconds(&path);
+    let mut sc = ShortcutStats::default();
+    let actions = shortcut::shortcut(&mut search, &start, path, budget_steps, &mut sc, progress);
+    search.stats.shortcut = sc;
+    search.stats.shortcut_time_s = started.elapsed().as_secs_f64();
+    search.stats.shortcut_attempts = search.stats.shortcut.attempts.iter().map(|(_, n)| n).sum();
+    search.stats.shortcuts_accepted = search.stats.shortcut.accepted.iter().map(|(_, n)| n).sum();
+    search.stats.plan_actions = actions.len();
+    search.stats.plan_duration = seconds(&actions);
+    search.stats.planning_time_s = started.elapsed().as_secs_f64();
+    search.finish_stats();
+    Ok(PlanResult { solved: true, actions, stats: search.stats })
+}
+
 /// The seed of re-search `round` (1, 2, ...): a SplitMix64 mix of the plan's seed and the round, so
 /// that rounds are independent streams and the same seed gives the same rounds.
 fn improve_seed(seed: u64, round: u64) -> u64 {

@@ -24,6 +24,18 @@ impl Region {
         }
     }
 
+    /// Whether a point lies in the region at least `margin` from its edge (or at its centre,
+    /// for a region narrower than twice the margin).
+    pub fn contains_within(&self, x: f64, y: f64, margin: f64) -> bool {
+        match *self {
+            Region::Disc { center, radius } => (x - center[0]).hypot(y - center[1]) <= (radius - margin).max(0.0),
+            Region::Rect { frame, half } => {
+                let local = frame.relative(&Pose2::new(x, y, 0.0));
+                local.x.abs() <= (half[0] - margin).max(0.0) && local.y.abs() <= (half[1] - margin).max(0.0)
+            }
+        }
+    }
+
     /// Distance from a point to the region (0 inside).
     pub fn distance(&self, x: f64, y: f64) -> f64 {
         match *self {
@@ -77,6 +89,15 @@ impl Region {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn contains_within_keeps_off_the_edge() {
+        let disc = super::Region::Disc { center: [1.0, 0.0], radius: 0.15 };
+        assert!(disc.contains(1.12, 0.0) && !disc.contains_within(1.12, 0.0, 0.05));
+        assert!(disc.contains_within(1.09, 0.0, 0.05));
+        let rect = super::Region::Rect { frame: crate::geometry::Pose2::new(0.0, 0.0, std::f64::consts::FRAC_PI_2), half: [0.2, 0.1] };
+        assert!(rect.contains_within(0.04, 0.14, 0.05) && !rect.contains_within(0.06, 0.0, 0.05));
+    }
+
     use super::*;
 
     #[test]

@@ -27,7 +27,7 @@
 //! improvement ([`super::is_improvement`]). A robot that cannot carry (a disk pushing a box)
 //! simply never gets there, and the plan stays as it was.
 
-use super::{furthest_first, is_improvement, line_is_clear, line_is_free, steer_chain, Budget, Touch};
+use super::{furthest_first, is_improvement, line_is_clear, line_is_free, steer_chain, steer_line, transit, Budget, Touch};
 use crate::geometry::Pose2;
 use crate::physics::{Contact, Propagator, RestState};
 use crate::planner::context::Search;
@@ -107,8 +107,16 @@ pub fn run(search: &mut Search, start: &RestState, actions: &mut Vec<EdgeStep>, 
         }
     }
     let merged = by_object(&episodes);
+    let direct = straight_to_goals(search, start, &dependency_order(search, start, &merged));
+    let mut reversed = direct.clone();
+    reversed.reverse();
     let mut tried = 0u32;
-    let orders = if merged == episodes { vec![episodes] } else { vec![merged, episodes] };
+    let mut orders: Vec<Vec<Episode>> = Vec::new();
+    for order in [direct.clone(), merged, episodes, reversed] {
+        if !orders.contains(&order) {
+            orders.push(order);
+        }
+    }
     for order in orders {
         if let Some(new) = synthesise(search, start, &order, budget, &mut tried) {
             if is_improvement(&new, actions, search.params.plan_cost) {
@@ -123,6 +131,61 @@ pub fn run(search: &mut Search, start: &RestState, actions: &mut Vec<EdgeStep>, 
     (tried, 0)
 }
 
+/// The episodes with every target's waypoints replaced by its goal's centre: on an open table
+/// the search's object paths only wander, and a carry straight to the goal is what it needs.
+/// The straight line is cut into waypoints `STRAIGHT_SPACING` apart, so that an object that
+/// lags behind the grasp over a long line (a heavy one) still gets there in shorter lines.
+fn straight_to_goals(search: &Search, start: &RestState, episodes: &[Episode]) -> Vec<Episode> {
+    episodes
+        .iter()
+        .map(|e| match search.scene.objects[e.object].goal {
+            Some(goal) => {
+                let (from, to) = (start.objects[e.object], goal.center());
+                let n = ((to[0] - from.x).hypot(to[1] - from.y) / STRAIGHT_SPACING).ceil().max(1.0) as usize;
+                let waypoints = (1..=n).map(|k| k as f64 / n as f64).map(|f| [from.x + f * (to[0] - from.x), from.y + f * (to[1] - from.y)]).collect();
+                Episode { object: e.object, waypoints }
+            }
+            None => e.clone(),
+        })
+        .collect()
+}
+
+/// How near an object's straight path to its goal another object may lie before one blocks the
+/// other (m): an object's half-width plus the gripper's, about.
+const CLEARANCE: f64 = 0.15;
+
+/// The episodes reordered so that no target is carried straight to its goal through a place
+/// that another target holds: X goes before Y when Y's goal lies on X's straight path (Y, put
+/// there first, would be in the way) or X's start lies on Y's path (X, left there, would be).
+/// Otherwise the order stays as it was; with a cycle, the order is returned unchanged.
+fn dependency_order(search: &Search, start: &RestState, episodes: &[Episode]) -> Vec<Episode> {
+    let path = |t: usize| -> Option<([f64; 2], [f64; 2])> { search.scene.objects[t].goal.map(|g| ([start.objects[t].x, start.objects[t].y], g.center())) };
+    let near = |p: [f64; 2], (a, b): ([f64; 2], [f64; 2])| crate::geometry::point_segment_distance(p, a, b) < CLEARANCE;
+    let n = episodes.len();
+    // before[i][j]: episode i must come before episode j.
+    let before = |i: usize, j: usize| -> bool {
+        let (x, y) = (episodes[i].object, episodes[j].object);
+        match (path(x), path(y)) {
+            (Some(px), Some(py)) if x != y => near(py.1, px) || near(px.0, py),
+            _ => false,
+        }
+    };
+    let mut placed = vec![false; n];
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        // The first episode (in the present order) that no unplaced episode must precede.
+        let Some(i) = (0..n).find(|&i| !placed[i] && (0..n).all(|j| placed[j] || j == i || !before(j, i))) else {
+            return episodes.to_vec();
+        };
+        placed[i] = true;
+        out.push(episodes[i].clone());
+    }
+    out
+}
+
+/// Spacing of the waypoints of a straight carry to the goal (m).
+const STRAIGHT_SPACING: f64 = 0.25;
+
 /// Carries the episodes' objects in turn from the start state; the plan, if every target ends
 /// in its goal.
 fn synthesise(search: &mut Search, start: &RestState, episodes: &[Episode], budget: &mut Budget, tried: &mut u32) -> Option<Vec<EdgeStep>> {
@@ -132,7 +195,20 @@ fn synthesise(search: &mut Search, start: &RestState, episodes: &[Episode], budg
         if search.scene.is_goal(&cur.objects) {
             break;
         }
-        carry_episode(search, &mut cur, &mut new, episode, budget, tried)?;
+        let r = carry_episode(search, &mut cur, &mut new, episode, budget, tried);
+        r?;
+    }
+    // A target that a later carry nudged out of its goal is carried back, straight to the goal.
+    for _ in 0..2 {
+        let outside: Vec<(usize, [f64; 2])> = search.scene.targets().filter_map(|(t, o)| o.goal.filter(|g| !g.contains(cur.objects[t].x, cur.objects[t].y)).map(|g| (t, g.center()))).collect();
+        for (t, centre) in outside {
+            if search.scene.is_goal(&cur.objects) {
+                break;
+            }
+            let back = Episode { object: t, waypoints: vec![centre] };
+            let r = carry_episode(search, &mut cur, &mut new, &back, budget, tried);
+            r?;
+        }
     }
     search.scene.is_goal(&cur.objects).then_some(new)
 }
@@ -164,7 +240,8 @@ fn carry_episode(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeSte
             }
             grasps += 1;
             fresh = Some((cur.clone(), new.len()));
-            grasp(search, cur, new, episode, reached, tried_here, budget, tried)?;
+            let g = grasp(search, cur, new, episode, reached, tried_here, budget, tried);
+            g?;
             tried_here += 1;
         }
         match carry_step(search, cur, episode, reached, budget, tried) {
@@ -205,8 +282,10 @@ fn grasp(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeStep>, epis
                 return None;
             }
             *tried += 1;
-            let Some(route) = route(search, cur, &pose) else { continue };
-            let Some(chain) = follow(search, cur, &route) else { continue };
+            let r = route(search, cur, t, &pose);
+            let Some(route) = r else { continue };
+            let f = follow(search, cur, &route);
+            let Some(chain) = f else { continue };
             let end = chain.last().map_or_else(|| cur.clone(), |s| s.end.clone());
             // The approach may settle the object into the grasp, but must not push it away
             // nor move any other object.
@@ -226,62 +305,55 @@ fn grasp(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeStep>, epis
     None
 }
 
-/// Spacing (m) of the via poses a route may pass through.
-const VIA_SPACING: f64 = 0.1;
-/// Most via poses a route search checks.
-const MOST_VIAS: usize = 48;
-
-/// A route for the robot alone from where it is in `cur` to grasp pose `grasp`: poses to steer
-/// through in turn. No line touches an object (a grasp stands clear of its object, as the
-/// generators' states do), except that the first may leave the object the robot touches now. Tried in order: straight to the grasp; through a stand-off pose
-/// `STAND_OFF` (or half that, near the workspace's edge) behind the grasp, closing in along its
-/// facing; each also after first backing off `STAND_OFF` straight back (out of a grasp the
-/// robot holds now); then through one via pose before the stand-off, with or without backing off, the shortest detours first of a grid over
-/// the workspace at `VIA_SPACING` (at the grasp's yaw). `None` when none is free.
-fn route(search: &mut Search, cur: &RestState, grasp: &Pose2) -> Option<Vec<Pose2>> {
+/// A route for the robot alone from where it is in `cur` to grasp pose `grasp` of object
+/// `object`: poses to steer through in turn. No line touches an object, except that the first
+/// may leave the object the robot touches now (it held it) and the last, at most `STAND_OFF`
+/// long, may touch `object` (a grasp square behind a box that has turned overlaps its corner,
+/// and closing in turns the box square against the push face). Tried in order, each straight
+/// or, failing that, round the objects and walls by [`transit::route`]: to the grasp when it is
+/// that near; to a stand-off pose `STAND_OFF` (or
+/// half that, near the workspace's edge) behind the grasp and closing in along its facing; each
+/// also after first backing off `STAND_OFF` straight back (out of a grasp the robot holds now).
+/// `None` when none is free.
+fn route(search: &mut Search, cur: &RestState, object: usize, grasp: &Pose2) -> Option<Vec<Pose2>> {
     let start = cur.robot;
     let back_off = start.compose(&Pose2::new(-STAND_OFF, 0.0, 0.0));
-    // Near the workspace's edge a full stand-off may lie outside it: then a half one.
-    let stand_offs = [STAND_OFF, 0.5 * STAND_OFF].map(|d| grasp.compose(&Pose2::new(-d, 0.0, 0.0)));
-    // The first line may leave an object the robot touches now (it held it); no other line
-    // touches any object.
     let leaving = match search.sim.robot_contact(cur, &start) {
         Contact::Object(i) => Touch::Only(i),
         _ => Touch::Nothing,
     };
-    let free = |search: &mut Search, route: &[Pose2]| {
-        let mut a = start;
-        route.iter().enumerate().all(|(k, b)| {
-            let ok = line_is_free(search, cur, &a, b, if k == 0 { leaving } else { Touch::Nothing });
-            a = *b;
-            ok
-        })
-    };
-    let mut direct = vec![vec![*grasp], vec![back_off, *grasp]];
-    for s in stand_offs {
-        direct.push(vec![s, *grasp]);
-        direct.push(vec![back_off, s, *grasp]);
-    }
-    for route in direct {
-        if free(search, &route) {
-            return Some(route);
-        }
-    }
-    let (lo, hi) = search.scene.workspace.bounds();
-    let (nx, ny) = (((hi[0] - lo[0]) / VIA_SPACING) as usize, ((hi[1] - lo[1]) / VIA_SPACING) as usize);
-    let mut vias: Vec<(f64, Pose2)> = Vec::new();
-    for i in 0..=nx {
-        for j in 0..=ny {
-            let v = Pose2::new(lo[0] + i as f64 * VIA_SPACING, lo[1] + j as f64 * VIA_SPACING, grasp.yaw);
-            vias.push((start.position_distance(&v) + v.position_distance(grasp), v));
-        }
-    }
-    vias.sort_by(|a, b| a.0.total_cmp(&b.0));
-    for (_, via) in vias.into_iter().take(MOST_VIAS) {
-        for s in stand_offs {
-            for route in [vec![via, s, *grasp], vec![back_off, via, s, *grasp]] {
-                if free(search, &route) {
-                    return Some(route);
+    let closing = Touch::Only(object);
+    // Near the workspace's edge a full stand-off may lie outside it: then a half one.
+    let stand_offs = [STAND_OFF, 0.5 * STAND_OFF].map(|d| grasp.compose(&Pose2::new(-d, 0.0, 0.0)));
+    let backed_off = line_is_free(search, cur, &start, &back_off, leaving);
+    for straight_only in [true, false] {
+        for from_back_off in [false, true] {
+            if from_back_off && !backed_off {
+                continue;
+            }
+            let (from, first, prefix) = if from_back_off { (back_off, Touch::Nothing, vec![back_off]) } else { (start, leaving, vec![]) };
+            // Closing in touches the object only over a stand-off's length (further away, a
+            // line that may touch it would push it before the grasp).
+            let mut targets: Vec<(Pose2, Option<Pose2>)> = Vec::new();
+            if from.position_distance(grasp) <= STAND_OFF {
+                targets.push((*grasp, None));
+            }
+            targets.extend(stand_offs.iter().map(|s| (*s, Some(*grasp))));
+            for (to, then) in targets {
+                if then.is_some_and(|g| !line_is_free(search, cur, &to, &g, closing)) {
+                    continue;
+                }
+                let last = if then.is_some() { Touch::Nothing } else { closing };
+                let found = if straight_only {
+                    line_is_free(search, cur, &from, &to, transit::combine(first, last)).then(|| vec![to])
+                } else {
+                    transit::route(search, cur, &from, &to, transit::Ends { first, last })
+                };
+                if let Some(mut lines) = found {
+                    lines.extend(then);
+                    let mut out = prefix.clone();
+                    out.extend(lines);
+                    return Some(out);
                 }
             }
         }
@@ -305,8 +377,9 @@ fn behind(search: &Search, cur: &RestState, t: usize, desired: &Pose2) -> Pose2 
 fn follow(search: &mut Search, from: &RestState, route: &[Pose2]) -> Option<Vec<EdgeStep>> {
     let mut chain: Vec<EdgeStep> = Vec::new();
     let mut at = from.clone();
-    for pose in route {
-        let part = steer_chain(search, &at, pose, MOST_PER_LINE)?;
+    for (k, pose) in route.iter().enumerate() {
+        // Only the grasp itself needs to be hit to the millimetre.
+        let part = steer_line(search, &at, pose, MOST_PER_LINE, k + 1 == route.len())?;
         if let Some(s) = part.last() {
             at = s.end.clone();
         }
@@ -339,16 +412,30 @@ fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: 
                     continue;
                 }
                 *tried += 1;
-                let Some(chain) = steer_chain(search, cur, &to, MOST_PER_LINE) else { continue };
+                let ch = steer_chain(search, cur, &to, MOST_PER_LINE);
+                let Some(chain) = ch else { continue };
                 let Some(end) = chain.last().map(|s| s.end.clone()) else { continue };
+                if knocks_out(search, cur, &end, t) {
+                    continue;
+                }
                 let p = end.objects[t];
-                if (p.x - target[0]).hypot(p.y - target[1]) <= search.params.shortcut_tolerance || search.scene.is_goal(&end.objects) {
+                // A target's last waypoint is its goal's centre: anywhere in the goal will do, off
+                // its edge (where carrying the next object could nudge it out).
+                let tol = search.params.shortcut_tolerance;
+                let in_goal = w == episode.waypoints.len() && search.scene.objects[t].goal.is_some_and(|g| g.center() == point && g.contains_within(p.x, p.y, tol));
+                if (p.x - target[0]).hypot(p.y - target[1]) <= search.params.shortcut_tolerance || in_goal || search.scene.is_goal(&end.objects) {
                     return Some((chain, w));
                 }
             }
         }
     }
     None
+}
+
+/// Whether going from `before` to `after` took a target other than `t` out of its goal (a carry
+/// line that brushes an object already placed).
+fn knocks_out(search: &Search, before: &RestState, after: &RestState, t: usize) -> bool {
+    search.scene.targets().any(|(i, o)| i != t && o.goal.is_some_and(|g| g.contains(before.objects[i].x, before.objects[i].y) && !g.contains(after.objects[i].x, after.objects[i].y)))
 }
 
 /// The robot pose at yaw `yaw` that puts object `t` at `point` if the object keeps its present
@@ -405,6 +492,36 @@ mod tests {
         let plan = [e(0, &[[1.0, 0.0]]), e(1, &[[5.0, 0.0]]), e(0, &[[2.0, 0.0], [3.0, 0.0]]), e(2, &[[9.0, 0.0]]), e(1, &[[6.0, 0.0]])];
         assert_eq!(by_object(&plan), vec![e(0, &[[1.0, 0.0], [2.0, 0.0], [3.0, 0.0]]), e(2, &[[9.0, 0.0]]), e(1, &[[5.0, 0.0], [6.0, 0.0]])]);
         assert_eq!(by_object(&plan[..1]), plan[..1].to_vec());
+    }
+
+    #[test]
+    fn targets_are_carried_before_the_ones_whose_goals_lie_on_their_way() {
+        use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
+        use crate::physics::MujocoPropagator;
+        use crate::planner::{Guidance, PlannerParams};
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let loaded = crate::open_scene(&root.join("scenes/abc.xml"), &Default::default()).unwrap();
+        let mut sim = MujocoPropagator::new(&loaded, Default::default());
+        let (mut generator, mut policy) = (SimpleGenerator::new(loaded.scene.robot.push_face), SimplePolicy);
+        let params = PlannerParams::default();
+        let stop = std::sync::atomic::AtomicBool::new(false);
+        let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
+        let search = Search::new(&mut sim, guidance, &params, 1, &stop);
+        let start = search.tree.nodes[0].state.clone();
+        // abc: cylinder_b's goal lies on the straight paths of box_a and wide_box_c, so it goes last.
+        let e = |object: usize| Episode { object, waypoints: vec![[0.0, 0.0]] };
+        let order = |episodes: Vec<Episode>| dependency_order(&search, &start, &episodes).iter().map(|e| e.object).collect::<Vec<_>>();
+        assert_eq!(order(vec![e(1), e(0), e(2)]), vec![0, 2, 1]);
+        assert_eq!(order(vec![e(2), e(1), e(0)]), vec![2, 0, 1]);
+        // The straight episodes go to the goal in waypoints at most STRAIGHT_SPACING apart.
+        let direct = straight_to_goals(&search, &start, &[e(0)]);
+        let w = &direct[0].waypoints;
+        assert_eq!(*w.last().unwrap(), search.scene.objects[0].goal.unwrap().center());
+        let mut from = [start.objects[0].x, start.objects[0].y];
+        for p in w {
+            assert!((p[0] - from[0]).hypot(p[1] - from[1]) <= STRAIGHT_SPACING + 1e-12);
+            from = *p;
+        }
     }
 
     #[test]

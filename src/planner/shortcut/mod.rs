@@ -19,6 +19,7 @@
 mod carry;
 mod jump;
 mod naive;
+mod transit;
 
 use super::context::{Progress, Search};
 use super::tree::EdgeStep;
@@ -111,6 +112,13 @@ impl Budget {
         Budget { until_steps: search.sim.counters.mj_steps.saturating_add(steps), deadline, wall_cap_hit: false }
     }
 
+    /// A budget of `fraction` of what is left of this one (same wall-clock cap): a shortcutter
+    /// that could spend it all on candidates leaves the rest to the others.
+    pub fn share(&self, search: &Search, fraction: f64) -> Budget {
+        let left = self.until_steps.saturating_sub(search.sim.counters.mj_steps);
+        Budget { until_steps: search.sim.counters.mj_steps + (left as f64 * fraction) as u64, deadline: self.deadline, wall_cap_hit: false }
+    }
+
     /// Whether no more may be spent: fewer steps left than the longest action can take (its
     /// longest push and settling), Ctrl-C, or the wall-clock cap.
     pub fn exhausted(&mut self, search: &Search) -> bool {
@@ -150,8 +158,10 @@ pub(crate) fn furthest_first(lo: usize, hi: usize) -> Vec<usize> {
 pub(crate) enum Touch {
     /// Any object (pushing and carrying lines).
     Objects,
-    /// Only this object (closing in on a grasp).
+    /// Only this object (leaving a grasp, or closing in on one).
     Only(usize),
+    /// Only these two objects (leaving one grasp and closing in on another in one line).
+    Either(usize, usize),
     /// Nothing (a transit that must leave every object where it is).
     Nothing,
 }
@@ -173,7 +183,12 @@ pub(crate) fn line_is_free(search: &mut Search, at: &RestState, a: &Pose2, b: &P
         let pose = Pose2::new(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), wrap_angle(a.yaw + f * dyaw));
         match search.sim.robot_contact(at, &pose) {
             Contact::Free => true,
-            Contact::Object(i) => touch == Touch::Objects || touch == Touch::Only(i),
+            Contact::Object(i) => match touch {
+                Touch::Objects => true,
+                Touch::Only(j) => i == j,
+                Touch::Either(j, k) => i == j || i == k,
+                Touch::Nothing => false,
+            },
             Contact::Obstacle(_) | Contact::OutsideWorkspace => false,
         }
     })
@@ -201,6 +216,12 @@ pub(crate) const STEER_REACH: (f64, f64) = (0.005, 0.05);
 /// actions, propagated, with one correcting line from where the robot came to rest when it
 /// fell short. `None` when that takes `most` actions or more, or an action is invalid.
 pub(crate) fn steer_chain(search: &mut Search, state: &RestState, to: &crate::geometry::Pose2, most: usize) -> Option<Vec<EdgeStep>> {
+    steer_line(search, state, to, most, true)
+}
+
+/// [`steer_chain`], with the correcting line only when `correct` (a pose passed on the way
+/// need not be hit to the millimetre).
+pub(crate) fn steer_line(search: &mut Search, state: &RestState, to: &crate::geometry::Pose2, most: usize, correct: bool) -> Option<Vec<EdgeStep>> {
     let unbounded = u32::MAX;
     let commands = super::context::steer(&state.robot, to, &search.limits, unbounded);
     if commands.len() >= most {
@@ -214,7 +235,7 @@ pub(crate) fn steer_chain(search: &mut Search, state: &RestState, to: &crate::ge
         chain.push(s);
     }
     let off = at.robot.position_distance(to) > STEER_REACH.0 || crate::geometry::wrap_angle(at.robot.yaw - to.yaw).abs() > STEER_REACH.1;
-    if off && !chain.is_empty() {
+    if correct && off && !chain.is_empty() {
         let correction = super::context::steer(&at.robot, to, &search.limits, unbounded);
         if chain.len() + correction.len() < most {
             for command in correction {
@@ -242,6 +263,10 @@ pub struct ShortcutStats {
     pub wall_cap_hit: bool,
 }
 
+/// The most of what is left of the budget that one carry pass may spend (it tries several
+/// object orders, each a whole new plan).
+const CARRY_SHARE: f64 = 0.6;
+
 /// Runs the configured shortcutters in rounds (each takes what the previous one left) until
 /// a round changes nothing or the budget is spent. Returns the shortened plan.
 pub fn shortcut(search: &mut Search, start: &RestState, actions: Vec<EdgeStep>, budget_steps: u64, stats: &mut ShortcutStats, progress: &mut dyn Progress) -> Vec<EdgeStep> {
@@ -266,7 +291,12 @@ pub fn shortcut_with(search: &mut Search, passes: &[Shortcutter], start: &RestSt
             }
             let before = actions.len();
             let (tried, took) = match pass {
-                Shortcutter::Carry => carry::run(search, start, &mut actions, &mut budget),
+                Shortcutter::Carry => {
+                    let mut share = budget.share(search, CARRY_SHARE);
+                    let r = carry::run(search, start, &mut actions, &mut share);
+                    budget.wall_cap_hit |= share.wall_cap_hit;
+                    r
+                }
                 Shortcutter::Steer => jump::run(search, start, &mut actions, jump::Connector::Steer, &mut budget),
                 Shortcutter::Oracle => jump::run(search, start, &mut actions, jump::Connector::Oracle, &mut budget),
                 Shortcutter::Naive => naive::run(search, start, &mut actions, &mut budget),

@@ -1,0 +1,139 @@
+//! `nudge shortcut`: shortcut a plan that is already written (one from `plan` with
+//! `shortcutters=none`, from another run's budget, or from `simulate`).
+
+use super::Outcome;
+use clap::Args;
+use nudge::physics::{Action, MujocoPropagator, PropagationSettings};
+use nudge::plan::{self, Plan, PlanAction};
+use nudge::planner::{self, Guidance, Progress};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+#[derive(Args, Debug)]
+pub struct ShortcutArgs {
+    /// The plan file (nudge-plan/1) to shortcut; it must reach every goal.
+    pub plan: PathBuf,
+    /// Where to write the shortcut plan.
+    #[arg(long, default_value = "plan.json")]
+    pub out: PathBuf,
+    /// Use this scene file instead of the one the plan names (it must have the same sha256).
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Budget of MuJoCo steps for shortcutting (default: the `shortcut_step_ratio` of the
+    /// steps the plan's search took to its first solution, at most `shortcut_max_steps`).
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// simple or learned guidance for the carry and oracle shortcutters (default: the plan's).
+    #[arg(long)]
+    pub guidance: Option<String>,
+    /// A model folder for learned guidance (default: the one under models/ for this robot).
+    #[arg(long)]
+    pub models: Option<PathBuf>,
+    /// The random seed (default: the plan's).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// A TOML file of planner parameters (README, "Planner parameters").
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// One planner parameter, KEY=VALUE (repeatable; overrides --config), for example
+    /// `shortcutters=carry,steer`.
+    #[arg(long = "param", value_name = "KEY=VALUE")]
+    pub params: Vec<String>,
+    /// No progress messages.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+struct Messages {
+    quiet: bool,
+}
+
+impl Progress for Messages {
+    fn message(&mut self, text: &str) {
+        if !self.quiet {
+            eprintln!("{text}");
+        }
+    }
+}
+
+pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
+    let params = super::plan::planner_params(args.config.as_ref(), &args.params, Default::default())?;
+    let input = Plan::read(&args.plan)?;
+    let scene_path = args.scene.clone().unwrap_or_else(|| input.resolve_scene(&args.plan));
+    input.check_scene(&args.plan, &scene_path)?;
+    let inconsistent = |message: String| nudge::Error::from(plan::PlanError::Inconsistent { path: args.plan.clone(), message });
+    let loaded = nudge::open_scene(&scene_path, &input.physics_overrides).map_err(|e| match e {
+        nudge::Error::Override(o) => inconsistent(format!("physics_overrides: {o}")),
+        other => other,
+    })?;
+    let scene = loaded.scene.clone();
+    if (scene.timestep - input.timestep).abs() > 1e-15 {
+        return Err(inconsistent(format!("timestep {} differs from the scene's {} (with the plan's physics_overrides)", input.timestep, scene.timestep)));
+    }
+    if input.start_qpos != scene.start_qpos {
+        return Err(inconsistent("start_qpos is not the scene's start state (shortcutting starts from the scene's)".into()));
+    }
+    for (i, a) in input.actions.iter().enumerate() {
+        if a.qpos.len() != scene.nq {
+            return Err(inconsistent(format!("actions[{i}].qpos has {} entries, the scene's model has nq = {}", a.qpos.len(), scene.nq)));
+        }
+        if a.ctrl.iter().any(|c| !c.is_finite()) {
+            return Err(inconsistent(format!("actions[{i}].ctrl is not finite")));
+        }
+    }
+    let actions: Vec<(Action, plan::ActionKind, Vec<f64>)> = input.actions.iter().map(|a| (Action { ctrl: a.ctrl, push_steps: a.push_steps }, a.kind, a.qpos.clone())).collect();
+
+    let search_steps = input.stats.get("first_solution_mj_steps").and_then(|v| v.as_u64());
+    let budget = args.steps.unwrap_or_else(|| search_steps.map_or(params.shortcut_max_steps, |s| ((s as f64 * params.shortcut_step_ratio) as u64).min(params.shortcut_max_steps)));
+    let root = nudge::guidance::default_models_root();
+    let guidance_name = match (&args.guidance, &args.models) {
+        (Some(g), _) => g.clone(),
+        (None, Some(_)) => "learned".to_string(),
+        (None, None) if input.guidance == "learned" || input.guidance == "simple" => input.guidance.clone(),
+        (None, None) => nudge::guidance::default_name(&scene, &root).to_string(),
+    };
+    let (mut generator, mut policy) = nudge::guidance::build(&guidance_name, &scene, args.models.as_deref(), &root).map_err(nudge::Error::Usage)?;
+    let guidance = Guidance { name: guidance_name.clone(), generator: generator.as_mut(), policy: policy.as_mut() };
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    let seed = args.seed.unwrap_or(input.seed);
+    let mut sim = MujocoPropagator::new(&loaded, PropagationSettings::default());
+    let mut progress = Messages { quiet: args.quiet };
+    let result = planner::shortcut_existing(&mut sim, guidance, &params, seed, &stop, &actions, budget, &mut progress)
+        .map_err(|e| inconsistent(e.to_string()))?;
+
+    let names: Vec<String> = scene.objects.iter().map(|o| o.name.clone()).collect();
+    let mut stats = serde_json::to_value(&result.stats).expect("serialisable");
+    stats["params"] = serde_json::to_value(&params).expect("serialisable");
+    stats["shortcut_of"] = serde_json::Value::String(args.plan.display().to_string());
+    let sha = plan::sha256_file(&scene_path).map_err(|e| nudge::Error::Io { path: scene_path.clone(), message: e.to_string() })?;
+    let out = Plan {
+        algorithm: input.algorithm.clone(),
+        guidance: input.guidance.clone(),
+        seed: input.seed,
+        solved: true,
+        stats,
+        actions: result.actions.iter().map(|s| PlanAction::new(s.kind, &s.action, s.settle_steps, &s.end, &names)).collect(),
+        ..Plan::new(&scene_path, &args.out, sha, input.physics_overrides.clone(), scene.timestep, scene.start_qpos.clone())
+    };
+    out.write(&args.out)?;
+    if !args.quiet {
+        let s = &result.stats;
+        eprintln!(
+            "plan: {} actions, {:.1} s of motion (was {} actions, {:.1} s; shortcutting took {} of {} MuJoCo steps{})",
+            s.plan_actions,
+            s.plan_duration,
+            s.plan_actions_before_shortcut,
+            s.plan_duration_before_shortcut,
+            s.shortcut.mj_steps,
+            s.shortcut.budget_steps,
+            if s.shortcut.wall_cap_hit { "; the shortcut_time_s safety cap ended it, so this plan depends on the machine" } else { "" },
+        );
+        eprintln!("wrote {}", args.out.display());
+    }
+    Ok(Outcome::Success)
+}
