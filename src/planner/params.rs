@@ -120,7 +120,7 @@ impl Default for PlannerParams {
             robot_yaw_weight: 0.1,
             object_yaw_weight: 0.02,
             robot_weight: 0.3,
-            shortcutters: "carry,steer,oracle,naive".into(),
+            shortcutters: "carry,naive,steer,oracle".into(),
             plan_cost: super::shortcut::PlanCost::Time,
             shortcut_step_ratio: 1.0,
             shortcut_max_steps: 5_000_000,

@@ -453,7 +453,7 @@ mod properties {
             let start = search.tree.nodes[0].state.clone();
             for _ in 0..4 {
                 let Some(input) = random_plan(&mut search, &start, &mut rng) else { continue };
-                for list in ["carry", "steer", "oracle", "naive", "carry,steer,oracle,naive"] {
+                for list in ["carry", "steer", "oracle", "naive", "carry,naive,steer,oracle"] {
                     let passes = Shortcutter::parse_list(list).unwrap();
                     let mut stats = ShortcutStats::default();
                     let output = shortcut_with(&mut search, &passes, &start, input.clone(), 200_000, &mut stats, &mut Silent);
