@@ -17,6 +17,8 @@ pub enum Error {
     Render(#[from] crate::render::RenderError),
     #[error(transparent)]
     Datagen(#[from] crate::datagen::DatagenError),
+    #[error(transparent)]
+    File(#[from] crate::files::FileError),
     /// Valid syntax, invalid meaning (a flag value, an action string, a config entry).
     #[error("{0}")]
     Usage(String),

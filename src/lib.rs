@@ -7,6 +7,7 @@
 pub mod bench;
 pub mod datagen;
 pub mod error;
+pub mod files;
 pub mod geometry;
 pub mod guidance;
 pub mod physics;

@@ -27,6 +27,8 @@ pub enum PlanError {
     Inconsistent { path: PathBuf, message: String },
     #[error("{path}: cannot write the plan: {source}")]
     Write { path: PathBuf, source: std::io::Error },
+    #[error(transparent)]
+    File(#[from] crate::files::FileError),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -160,7 +162,7 @@ impl Plan {
     /// # Errors
     /// Unreadable file, malformed JSON, or another format version.
     pub fn read(path: &Path) -> Result<Plan, PlanError> {
-        let text = std::fs::read_to_string(path).map_err(|source| PlanError::Io { path: path.into(), source })?;
+        let text = crate::files::read_text(path, "plan", crate::files::MAX_PLAN_BYTES)?;
         let value: serde_json::Value =
             serde_json::from_str(&text).map_err(|e| PlanError::Parse { path: path.into(), message: e.to_string() })?;
         if let Some(f) = value.get("format").and_then(|f| f.as_str()) {
@@ -197,6 +199,24 @@ impl Plan {
         } else {
             self.scene.clone()
         }
+    }
+
+    /// Checks that no action has more steps than a valid action can have (its push at most
+    /// [`MAX_PUSH_SECONDS`], its settling at most [`MAX_SETTLE_SECONDS`], at `timestep`), so
+    /// that a doctored step count cannot make a replay or an animation run for hours.
+    pub fn check_step_counts(&self, plan_path: &Path, timestep: f64) -> Result<(), PlanError> {
+        let most = |seconds: f64| (seconds / timestep).ceil() as u64 + 1;
+        for (i, a) in self.actions.iter().enumerate() {
+            for (field, steps, seconds) in [("push_steps", a.push_steps, MAX_PUSH_SECONDS), ("settle_steps", a.settle_steps, MAX_SETTLE_SECONDS)] {
+                if steps as u64 > most(seconds) {
+                    return Err(PlanError::Inconsistent {
+                        path: plan_path.into(),
+                        message: format!("actions[{i}].{field} is {steps}, more than {seconds} s at the timestep {timestep} s ({} steps) that any action may last", most(seconds)),
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Checks that the scene file is the one the plan was made in.
@@ -242,6 +262,7 @@ pub fn replay(plan: &Plan, plan_path: &Path, loaded: &LoadedScene) -> Result<Rep
     if let Some(i) = plan.start_qpos.iter().position(|x| !x.is_finite()) {
         return Err(bad(format!("start_qpos[{i}] is not finite")));
     }
+    plan.check_step_counts(plan_path, scene.timestep)?;
     let mut sim = MujocoPropagator::new(loaded, Default::default());
     let mut state = sim.start_state(&plan.start_qpos);
     let mut report = Vec::new();
@@ -268,6 +289,11 @@ pub fn replay(plan: &Plan, plan_path: &Path, loaded: &LoadedScene) -> Result<Rep
         final_objects: state.objects,
     })
 }
+
+/// The longest push an action may have (s): `nudge simulate` takes durations up to 60 s.
+pub const MAX_PUSH_SECONDS: f64 = 60.0;
+/// The longest settling an action may have (s): the largest `--t-max`.
+pub const MAX_SETTLE_SECONDS: f64 = 600.0;
 
 /// A replayed qpos must match the plan's to this (guide part 2).
 pub const REPLAY_TOLERANCE: f64 = 1e-9;

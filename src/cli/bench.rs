@@ -183,6 +183,8 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         }
         scenes.push((name, loaded));
     }
+    let inputs: Vec<(&std::path::Path, &'static str)> = args.scenes.iter().map(|s| (s.as_path(), "scene")).collect();
+    nudge::files::check_output(&args.records, &inputs)?;
     if args.records.exists() && !args.resume {
         return Err(nudge::Error::Io { path: args.records.clone(), message: "the records file exists; pass --resume to add to it".into() });
     }

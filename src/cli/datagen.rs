@@ -36,6 +36,14 @@ pub fn run(args: DatagenArgs) -> Result<Outcome, nudge::Error> {
     if args.samples == 0 || args.chunk == 0 {
         return Err(nudge::Error::Usage("--samples and --chunk must be at least 1".into()));
     }
+    if args.samples > nudge::datagen::MAX_SAMPLES {
+        return Err(nudge::Error::Usage(format!("--samples {}: at most {} (the data is held in memory before it is written)", args.samples, nudge::datagen::MAX_SAMPLES)));
+    }
+    let mut inputs: Vec<(&std::path::Path, &'static str)> = vec![(&args.robot, "robot")];
+    if let Some(a) = &args.actuators {
+        inputs.push((a, "actuators file"));
+    }
+    nudge::files::check_output(&args.out, &inputs)?;
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
     let settings = DatagenSettings { robot: args.robot.clone(), actuators: args.actuators.clone(), samples: args.samples, seed: args.seed, threads, chunk: args.chunk, ranges: Ranges::default() };
     let stop = Arc::new(AtomicBool::new(false));

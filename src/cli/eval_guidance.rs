@@ -32,6 +32,9 @@ pub fn run(args: EvalArgs) -> Result<Outcome, nudge::Error> {
     if args.attempts == 0 {
         return Err(nudge::Error::Usage("--attempts must be at least 1".into()));
     }
+    if let Some(picture) = &args.picture {
+        nudge::files::check_output(picture, &[(&args.robot, "robot")])?;
+    }
     let parts = WorldParts::for_robot(&args.robot, None)?;
     let probe = parts.build(eval::CLASSES[0].1, "eval-probe")?;
     let scene = probe.scene.clone();

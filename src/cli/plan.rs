@@ -59,35 +59,61 @@ pub struct Budget {
     pub step_limit: Option<u64>,
 }
 
-/// Reads --config and --param into validated parameters.
+/// Reads --config and --param into validated parameters. An error names the key and where it
+/// was given: `--iterations`, `--param KEY`, or the config file and its key.
 pub fn planner_params(config: Option<&PathBuf>, params: &[String], budget: Budget) -> Result<PlannerParams, nudge::Error> {
     let mut table: toml::Table = match config {
         Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(|e| nudge::Error::Io { path: path.clone(), message: format!("cannot read the config: {e}") })?;
-            text.parse().map_err(|e: toml::de::Error| nudge::Error::Io { path: path.clone(), message: format!("not a valid TOML config: {}", e.message()) })?
+            let text = nudge::files::read_text(path, "config", nudge::files::MAX_CONFIG_BYTES)?;
+            text.parse().map_err(|e: toml::de::Error| nudge::Error::Io { path: path.clone(), message: format!("not a valid TOML config: {}", e.message().trim()) })?
         }
         None => toml::Table::new(),
     };
+    let mut origin: std::collections::BTreeMap<String, String> = table.keys().map(|k| (k.clone(), format!("{}: key `{k}`", config.map(|p| p.display().to_string()).unwrap_or_default()))).collect();
     for p in params {
         let (k, v) = p.split_once('=').ok_or_else(|| nudge::Error::Usage(format!("--param '{p}': expected KEY=VALUE")))?;
         // A number or boolean as TOML reads it; anything else is a string (`shortcutters=steer,naive`).
         let value: toml::Value = format!("v = {}", v.trim()).parse::<toml::Table>().ok().and_then(|mut t| t.remove("v")).unwrap_or_else(|| toml::Value::String(v.trim().to_string()));
         table.insert(k.trim().to_string(), value);
+        origin.insert(k.trim().to_string(), format!("--param {}", k.trim()));
     }
     // TOML integers are i64; a larger count is no different from i64::MAX in practice.
     let integer = |n: u64| toml::Value::Integer(n.min(i64::MAX as u64) as i64);
-    if let Some(n) = budget.iterations {
-        table.insert("iterations".into(), integer(n));
+    for (key, flag, value) in [
+        ("iterations", "--iterations", budget.iterations.map(integer)),
+        ("time_limit_s", "--time-limit", budget.time_limit_s.map(toml::Value::Float)),
+        ("step_limit", "--step-limit", budget.step_limit.map(integer)),
+    ] {
+        if let Some(v) = value {
+            table.insert(key.into(), v);
+            origin.insert(key.into(), flag.into());
+        }
     }
-    if let Some(t) = budget.time_limit_s {
-        table.insert("time_limit_s".into(), toml::Value::Float(t));
-    }
-    if let Some(n) = budget.step_limit {
-        table.insert("step_limit".into(), integer(n));
-    }
-    let origin = config.map(|p| p.display().to_string()).unwrap_or_else(|| "--param".into());
-    let params: PlannerParams = table.try_into().map_err(|e: toml::de::Error| nudge::Error::Usage(format!("{origin}: {}", e.message())))?;
-    params.validate().map_err(|m| nudge::Error::Usage(format!("{origin}: {m}")))?;
+    let named = |key: &str| origin.get(key).cloned().unwrap_or_else(|| format!("`{key}`"));
+    let params: PlannerParams = match table.clone().try_into() {
+        Ok(p) => p,
+        Err(e) => {
+            let e: toml::de::Error = e;
+            // Find the key at fault: the first that alone does not fit.
+            let culprit = table.iter().find(|(k, v)| {
+                let mut one = toml::Table::new();
+                one.insert((*k).clone(), (*v).clone());
+                one.try_into::<PlannerParams>().is_err()
+            });
+            return Err(nudge::Error::Usage(match culprit {
+                Some((k, _)) if origin.contains_key(k) => format!("{}: {}", named(k), e.message().trim()),
+                _ => format!("{}: {}", config.map(|p| p.display().to_string()).unwrap_or_else(|| "--param".into()), e.message().trim()),
+            }));
+        }
+    };
+    params.validate().map_err(|m| {
+        // Validation messages start with or mention the key; name where it was given.
+        let key = origin.keys().filter(|k| m.contains(k.as_str())).max_by_key(|k| k.len()).cloned();
+        nudge::Error::Usage(match key {
+            Some(k) => format!("{}: {m}", named(&k)),
+            None => format!("{}: {m}", config.map(|p| p.display().to_string()).unwrap_or_else(|| "the planner parameters".into())),
+        })
+    })?;
     Ok(params)
 }
 
@@ -114,6 +140,11 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     let overrides = args.physics.overrides()?;
     let settings = args.physics.settings()?;
     let budget = Budget { iterations: args.iterations, time_limit_s: args.time_limit, step_limit: args.step_limit };
+    let mut inputs: Vec<(&std::path::Path, &'static str)> = vec![(&args.scene, "scene")];
+    if let Some(c) = &args.config {
+        inputs.push((c, "config"));
+    }
+    nudge::files::check_output(&args.out, &inputs)?;
     let params = planner_params(args.config.as_ref(), &args.params, budget)?;
     let loaded = nudge::open_scene(&args.scene, &overrides)?;
     let scene = loaded.scene.clone();

@@ -61,6 +61,11 @@ pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
     let params = super::plan::planner_params(args.config.as_ref(), &args.params, Default::default())?;
     let input = Plan::read(&args.plan)?;
     let scene_path = args.scene.clone().unwrap_or_else(|| input.resolve_scene(&args.plan));
+    let mut inputs: Vec<(&std::path::Path, &'static str)> = vec![(&args.plan, "plan"), (&scene_path, "scene")];
+    if let Some(c) = &args.config {
+        inputs.push((c, "config"));
+    }
+    nudge::files::check_output(&args.out, &inputs)?;
     input.check_scene(&args.plan, &scene_path)?;
     let inconsistent = |message: String| nudge::Error::from(plan::PlanError::Inconsistent { path: args.plan.clone(), message });
     let loaded = nudge::open_scene(&scene_path, &input.physics_overrides).map_err(|e| match e {
@@ -71,6 +76,7 @@ pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
     if (scene.timestep - input.timestep).abs() > 1e-15 {
         return Err(inconsistent(format!("timestep {} differs from the scene's {} (with the plan's physics_overrides)", input.timestep, scene.timestep)));
     }
+    input.check_step_counts(&args.plan, scene.timestep)?;
     if input.start_qpos != scene.start_qpos {
         return Err(inconsistent("start_qpos is not the scene's start state (shortcutting starts from the scene's)".into()));
     }

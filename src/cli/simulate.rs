@@ -45,6 +45,7 @@ fn parse_action(text: &str, limits: &[[f64; 2]; 3]) -> Result<([f64; 3], f64), n
 }
 
 pub fn run(args: SimulateArgs) -> Result<Outcome, nudge::Error> {
+    nudge::files::check_output(&args.out, &[(&args.scene, "scene")])?;
     let overrides = args.physics.overrides()?;
     let settings = args.physics.settings()?;
     let loaded = nudge::open_scene(&args.scene, &overrides)?;

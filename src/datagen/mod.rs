@@ -238,10 +238,15 @@ pub struct DatagenReport {
     pub interrupted: bool,
 }
 
+/// The most samples one `datagen` run makes: the rows are held in memory (about 100 bytes
+/// each) until the file is written, so this is about 2 GB.
+pub const MAX_SAMPLES: usize = 20_000_000;
+
 /// Generates the data set and writes it as `.npz` (see `train/README.md` for the layout).
 ///
 /// # Errors
 /// A robot file that is missing or breaks the conventions, or an unwritable output.
+
 pub fn generate(settings: &DatagenSettings, out: &Path, stop: &AtomicBool, on_progress: &(dyn Fn(usize) + Sync)) -> Result<DatagenReport, DatagenError> {
     let parts = WorldParts::for_robot(&settings.robot, settings.actuators.as_deref())?;
     let robot = parts.robot.clone();

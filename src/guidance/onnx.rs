@@ -108,7 +108,8 @@ pub fn read_info(dir: &Path) -> Result<(ModelInfo, serde_json::Value), ModelErro
     if !path.exists() {
         return Err(ModelError::Missing { path: dir.to_path_buf() });
     }
-    let text = std::fs::read_to_string(&path).map_err(|e| invalid(&path, format!("cannot read: {e}")))?;
+    let prefix = format!("{}: ", path.display());
+    let text = crate::files::read_text(&path, "model.json", crate::files::MAX_MODEL_JSON_BYTES).map_err(|e| invalid(&path, e.to_string().trim_start_matches(&prefix).to_string()))?;
     let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| invalid(&path, format!("not JSON: {e}")))?;
     let format = json.get("format").and_then(|f| f.as_str()).unwrap_or("");
     if format != MODEL_FORMAT {
@@ -196,11 +197,18 @@ pub fn load(dir: &Path, scene: &Scene) -> Result<(LearnedGenerator, LearnedPolic
     let range = DisplacementRange::from_json(&json, &path)?;
     let generator = LearnedGenerator { session: open_session(&gen)?, spec: gen, latent, range };
     let policy = LearnedPolicy { session: open_session(&pol)?, spec: pol, range };
-    // A dry run catches graphs whose real shapes disagree with model.json.
+    // Dry runs catch graphs whose real shapes disagree with model.json, and, at two batch
+    // sizes, graphs whose batch dimension is fixed (the planner asks for `generator_tries`
+    // states at once, the evaluation for hundreds): such a graph is refused here, not at the
+    // first query that does not fit.
     let mut g = generator;
     let mut p = policy;
-    g.run(&[0.0; 7], 2, &mut rand_chacha::ChaCha8Rng::seed_from_u64_const(0)).map_err(|m| ModelError::Onnx { path: g.spec.file.clone(), message: m })?;
-    p.run(&[[0.0; 11]]).map_err(|m| ModelError::Onnx { path: p.spec.file.clone(), message: m })?;
+    for n in [1, 3] {
+        // ONNX Runtime's messages span lines; one line reads better in an error.
+        let batch = |m: String| format!("{} (at batch size {n}: the batch dimension must be dynamic)", m.split_whitespace().collect::<Vec<_>>().join(" "));
+        g.run(&[0.0; 7], n, &mut rand_chacha::ChaCha8Rng::seed_from_u64_const(0)).map_err(|m| ModelError::Onnx { path: g.spec.file.clone(), message: batch(m) })?;
+        p.run(&vec![[0.0; 11]; n]).map_err(|m| ModelError::Onnx { path: p.spec.file.clone(), message: batch(m) })?;
+    }
     Ok((g, p))
 }
 
@@ -244,7 +252,8 @@ impl Generator for LearnedGenerator {
         let cond = condition(query, self.range);
         match self.run(&cond, n.max(1), rng) {
             Ok(local) => local.iter().map(|l| query.object.compose(l)).collect(),
-            // The dry run at load time checked the graph; a failure here is not input-driven.
+            // The dry runs at load time checked the graph at two batch sizes (so its batch
+            // dimension is dynamic); a failure here is not input-driven.
             Err(e) => panic!("generator {} failed at run time: {e}", self.spec.file.display()),
         }
     }

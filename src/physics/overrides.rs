@@ -127,8 +127,11 @@ impl PhysicsOverrides {
         }
         if let Some(t) = self.timestep {
             positive("timestep", t)?;
-            if t > 0.05 {
-                return Err(invalid("timestep", format!("{t} s is too coarse for contact (at most 0.05)")));
+            if t > crate::scene::MAX_TIMESTEP {
+                return Err(invalid("timestep", format!("{t} s is too coarse for contact (at most {})", crate::scene::MAX_TIMESTEP)));
+            }
+            if t < crate::scene::MIN_TIMESTEP {
+                return Err(invalid("timestep", format!("{t} s is too fine: every action would take billions of steps (at least {})", crate::scene::MIN_TIMESTEP)));
             }
         }
         if let Some(i) = &self.integrator {

@@ -101,9 +101,10 @@ fn check_options(opts: &RenderOptions, out: &Path) -> Result<(), RenderError> {
     Ok(())
 }
 
-fn check_plan(loaded: &LoadedScene, plan: &Plan, out: &Path) -> Result<(), RenderError> {
+/// Checks that a plan fits the scene's model (`path` names the file at fault in errors).
+pub fn check_plan(loaded: &LoadedScene, plan: &Plan, path: &Path) -> Result<(), RenderError> {
     let nq = loaded.scene.nq;
-    let bad = |message: String| Err(RenderError::PlanMismatch { path: out.into(), message });
+    let bad = |message: String| Err(RenderError::PlanMismatch { path: path.into(), message });
     if plan.start_qpos.len() != nq {
         return bad(format!("start_qpos has {} entries, the scene's model has nq = {nq}", plan.start_qpos.len()));
     }

@@ -6,6 +6,8 @@ use std::path::PathBuf;
 pub enum SceneError {
     #[error("{path}: cannot read the scene: {source}")]
     Io { path: PathBuf, source: std::io::Error },
+    #[error(transparent)]
+    File(#[from] crate::files::FileError),
     #[error("{path}: the path is not valid UTF-8 or contains a NUL byte")]
     BadPath { path: PathBuf },
     /// MuJoCo's own compiler refused the MJCF.

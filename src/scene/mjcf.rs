@@ -19,14 +19,33 @@ unsafe extern "C" fn capture_warning(message: *const std::os::raw::c_char) {
     WARNINGS.with(|w| w.borrow_mut().push(text));
 }
 
+/// The scene last compiled, named by MuJoCo's fatal-error handler.
+static LAST_SCENE: std::sync::Mutex<Option<std::path::PathBuf>> = std::sync::Mutex::new(None);
+
+/// MuJoCo's fatal errors (an arena too small for the scene, "mj_stackAlloc: out of memory", and
+/// the like) must not return into MuJoCo, whose state is then undefined. Instead of MuJoCo's
+/// default (a three-line `ERROR:` on stdout, MUJOCO_LOG.TXT in the current folder, exit 1),
+/// nudge prints one line naming the scene and exits with 2 (bad input: the scene asks for more
+/// than MuJoCo can give it).
+unsafe extern "C" fn fatal_error(message: *const std::os::raw::c_char) {
+    let text = if message.is_null() { String::new() } else { one_line(&unsafe { CStr::from_ptr(message) }.to_string_lossy()) };
+    let scene = LAST_SCENE.lock().ok().and_then(|s| s.clone()).map(|p| format!("{}: ", p.display())).unwrap_or_default();
+    eprintln!("nudge: error: {scene}MuJoCo failed: {text}");
+    std::process::exit(2);
+}
+
 /// Routes MuJoCo's warnings into a per-thread buffer instead of stderr and MUJOCO_LOG.TXT:
 /// compile warnings become [`SceneError::CompileWarning`], and simulation warnings are read
-/// from `mjData.warning` by the propagator. Idempotent.
+/// from `mjData.warning` by the propagator. Installs the fatal-error handler ([`fatal_error`]).
+/// Idempotent.
 pub fn capture_mujoco_warnings() {
     static ONCE: std::sync::Once = std::sync::Once::new();
-    // SAFETY: set once, before any other thread could read it through MuJoCo; the handler is
-    // thread-safe (thread-local buffer).
-    ONCE.call_once(|| unsafe { ffi::mju_user_warning = Some(capture_warning) });
+    // SAFETY: set once, before any other thread could read them through MuJoCo; the warning
+    // handler is thread-safe (thread-local buffer), the error handler never returns.
+    ONCE.call_once(|| unsafe {
+        ffi::mju_user_warning = Some(capture_warning);
+        ffi::mju_user_error = Some(fatal_error);
+    });
 }
 
 /// Takes the warnings MuJoCo raised on this thread since the last call.
@@ -47,8 +66,11 @@ fn one_line(message: &str) -> String {
 pub fn compile(path: &Path) -> Result<MjModel, SceneError> {
     let text = path.to_str().ok_or_else(|| SceneError::BadPath { path: path.into() })?;
     let c_path = CString::new(text).map_err(|_| SceneError::BadPath { path: path.into() })?;
-    std::fs::metadata(path).map_err(|source| SceneError::Io { path: path.into(), source })?;
+    crate::files::check_input(path, "scene", crate::files::MAX_SCENE_BYTES)?;
     capture_mujoco_warnings();
+    if let Ok(mut last) = LAST_SCENE.lock() {
+        *last = Some(path.to_path_buf());
+    }
     take_warnings();
     let mut buffer = vec![0 as std::os::raw::c_char; 4096];
     // SAFETY: c_path is NUL-terminated, the buffer outlives the call and its length is passed.

@@ -229,6 +229,12 @@ pub fn load(path: &Path) -> Result<LoadedScene, SceneError> {
     Ok(LoadedScene { model: Arc::new(model), scene: Arc::new(scene) })
 }
 
+/// The finest simulation timestep accepted (s): at 1e-5 s one 0.6 s push already takes 60,000
+/// steps.
+pub const MIN_TIMESTEP: f64 = 1e-5;
+/// The coarsest simulation timestep accepted (s): coarser steps break contact resolution.
+pub const MAX_TIMESTEP: f64 = 0.05;
+
 /// Reads the conventions out of an already compiled model (which may carry physics overrides).
 pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
     let v = ModelView::new(model);
@@ -454,6 +460,11 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
     let start_robot = robot_pose_from_qpos(robot_qpos, [v.body_pos(robot_body)[0], v.body_pos(robot_body)[1]], &start_qpos);
     let start_objects = objects.iter().map(|o| o.pose_from_qpos(&start_qpos)).collect();
     let signature = robot_signature(&v, robot_body, &robot_geoms, &actuators);
+
+    let timestep = v.m.opt.timestep;
+    if !(MIN_TIMESTEP..=MAX_TIMESTEP).contains(&timestep) {
+        return Err(err("option".into(), &format!("timestep {timestep} s is outside [{MIN_TIMESTEP}, {MAX_TIMESTEP}] s (finer makes every action take millions of steps, coarser breaks contact)")));
+    }
 
     Ok(Scene {
         path: path.to_path_buf(),
