@@ -65,7 +65,11 @@ pub fn planner_params(config: Option<&PathBuf>, params: &[String], budget: Budge
     let mut table: toml::Table = match config {
         Some(path) => {
             let text = nudge::files::read_text(path, "config", nudge::files::MAX_CONFIG_BYTES)?;
-            text.parse().map_err(|e: toml::de::Error| nudge::Error::Io { path: path.clone(), message: format!("not a valid TOML config: {}", e.message().trim()) })?
+            text.parse().map_err(|e: toml::de::Error| {
+                // toml's messages span lines; one line, with the line it is about.
+                let line = e.span().map(|s| format!(" (line {})", text.as_bytes()[..s.start.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1)).unwrap_or_default();
+                nudge::Error::Io { path: path.clone(), message: format!("not a valid TOML config: {}{line}", e.message().split_whitespace().collect::<Vec<_>>().join(" ")) }
+            })?
         }
         None => toml::Table::new(),
     };
@@ -101,8 +105,8 @@ pub fn planner_params(config: Option<&PathBuf>, params: &[String], budget: Budge
                 one.try_into::<PlannerParams>().is_err()
             });
             return Err(nudge::Error::Usage(match culprit {
-                Some((k, _)) if origin.contains_key(k) => format!("{}: {}", named(k), e.message().trim()),
-                _ => format!("{}: {}", config.map(|p| p.display().to_string()).unwrap_or_else(|| "--param".into()), e.message().trim()),
+                Some((k, _)) if origin.contains_key(k) => format!("{}: {}", named(k), e.message().split_whitespace().collect::<Vec<_>>().join(" ")),
+                _ => format!("{}: {}", config.map(|p| p.display().to_string()).unwrap_or_else(|| "--param".into()), e.message().split_whitespace().collect::<Vec<_>>().join(" ")),
             }));
         }
     };
