@@ -548,3 +548,22 @@ fn merging_conflicting_records_exits_2_naming_both_files() {
     assert_bad_input(&out, &["conflicting records", &a, &b, "iterations"], "merge");
     assert!(!t.join("m.jsonl").exists());
 }
+
+#[test]
+fn a_torn_last_line_is_refused_and_repair_drops_it_and_resumes() {
+    let r = reference();
+    let t = TempDir::new("torn");
+    let file = t.join("r.jsonl");
+    assert_eq!(trials_run(&bench_run(&file, 2, 2, &[])), 4);
+    // A run killed while appending leaves half a line and no newline.
+    let whole = std::fs::read_to_string(&file).unwrap();
+    let last = whole.trim_end().lines().last().unwrap().to_string();
+    std::fs::write(&file, format!("{whole}{}", &last[..last.len() / 2])).unwrap();
+    let refused = nudge(&run_args(&file, TRIALS, 2, &["--resume"]));
+    assert_eq!(refused.code, 2, "{refused:?}");
+    assert!(refused.stderr.contains("line 5 is torn") && refused.stderr.contains("--repair"), "{refused:?}");
+    let out = bench_run(&file, TRIALS, 2, &["--resume", "--repair"]);
+    assert_eq!(out.code, 0, "{out:?}");
+    assert!(out.stderr.contains("dropped the torn line 5"), "{out:?}");
+    assert_eq!(records(&file), r.records, "the repaired and resumed file is the whole study");
+}

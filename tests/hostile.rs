@@ -132,3 +132,19 @@ fn parameter_errors_name_the_key_and_where_it_was_given() {
         refused(&dir, &args, needles, &[]);
     }
 }
+
+#[test]
+fn a_static_obstacle_the_robot_cannot_collide_with_is_warned_about() {
+    let scene = repo().join("tests/fixtures/hostile/obstacle_robot_passes_through.xml");
+    let o = Command::new(env!("CARGO_BIN_EXE_nudge")).arg("inspect").arg(&scene).output().unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let warnings: Vec<&str> = text.lines().filter(|l| l.starts_with("warning: ")).collect();
+    assert_eq!(warnings.len(), 1, "{text}");
+    assert!(warnings[0].contains("'ghost_wall'") && warnings[0].contains("robot cannot collide"), "{text}");
+    // The shipped scenes mean what they say.
+    for s in ["scenes/slalom.xml", "scenes/movable_wall.xml", "scenes/dual_slalom.xml"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_nudge")).arg("inspect").arg(repo().join(s)).output().unwrap();
+        assert!(!String::from_utf8_lossy(&o.stdout).contains("warning:"), "{s}");
+    }
+}

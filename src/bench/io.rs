@@ -365,7 +365,35 @@ pub fn parse_jsonl(text: &str, path: &Path) -> Result<Located, RecordIoError> {
 }
 
 fn read_text(path: &Path) -> Result<String, RecordIoError> {
-    std::fs::read_to_string(path).map_err(|source| RecordIoError::Io { path: path.into(), source })
+    // Records of the largest studies are tens of MB; a device or pipe is no records file.
+    crate::files::read_text(path, "records", 1 << 32).map_err(|e| match e {
+        crate::files::FileError::Io { source, .. } => RecordIoError::Io { path: path.into(), source },
+        other => RecordIoError::Io { path: path.into(), source: std::io::Error::other(other.to_string().trim_start_matches(&format!("{}: ", path.display())).to_string()) },
+    })
+}
+
+/// The last line of a JSON-lines record file when it is torn: no newline after it and not a
+/// record (a run killed while appending). Returns its line number and length in bytes.
+pub fn torn_tail(path: &Path) -> Result<Option<(usize, usize)>, RecordIoError> {
+    let text = read_text(path)?;
+    if text.is_empty() || text.ends_with('\n') {
+        return Ok(None);
+    }
+    let start = text.rfind('\n').map_or(0, |i| i + 1);
+    let tail = &text[start..];
+    if tail.trim().is_empty() || serde_json::from_str::<TrialRecord>(tail).is_ok() {
+        return Ok(None);
+    }
+    Ok(Some((text[..start].lines().count() + 1, tail.len())))
+}
+
+/// Drops a torn last line ([`torn_tail`]) from a JSON-lines record file; returns what it dropped.
+pub fn repair_torn_tail(path: &Path) -> Result<Option<(usize, usize)>, RecordIoError> {
+    let Some((line, bytes)) = torn_tail(path)? else { return Ok(None) };
+    let len = std::fs::metadata(path).map_err(|source| RecordIoError::Io { path: path.into(), source })?.len();
+    let file = std::fs::OpenOptions::new().write(true).open(path).map_err(|source| RecordIoError::Io { path: path.into(), source })?;
+    file.set_len(len - bytes as u64).map_err(|source| RecordIoError::Io { path: path.into(), source })?;
+    Ok(Some((line, bytes)))
 }
 
 /// Reads a record file with the lines its records start on (format by extension).

@@ -84,6 +84,10 @@ pub struct RunArgs {
     /// Add to an existing records file, skipping the trials it already holds.
     #[arg(long)]
     pub resume: bool,
+    /// With --resume: drop a torn last line of the records file (one a killed run left half
+    /// written) before resuming. Without it such a file is refused.
+    #[arg(long, requires = "resume")]
+    pub repair: bool,
     /// A model folder for learned guidance (default: the one under models/ for each robot).
     #[arg(long)]
     pub models: Option<PathBuf>,
@@ -120,6 +124,9 @@ fn parse_shard(text: &str) -> Result<(usize, usize), nudge::Error> {
 /// interrupted ones (Ctrl-C) run again. Every record of a scene and configuration of this run
 /// must have been run with this run's settings, else the file would mix two studies.
 fn read_done(path: &Path, plan: &BenchPlan) -> Result<HashSet<(String, String, u32)>, nudge::Error> {
+    if let Some((line, bytes)) = nudge::bench::io::torn_tail(path).map_err(|e| usage(e.to_string()))? {
+        return Err(nudge::Error::Io { path: path.to_path_buf(), message: format!("line {line} is torn ({bytes} bytes and no newline: a run killed while writing it?); pass --repair with --resume to drop it") });
+    }
     let located = nudge::bench::io::read_located(path).map_err(|e| usage(e.to_string()))?;
     let labels: Vec<String> = plan.configurations.iter().map(|c| c.label()).collect();
     let mut done = HashSet::new();
@@ -214,6 +221,11 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         guidance: &factory,
     };
     if args.records.exists() {
+        if args.repair {
+            if let Some((line, bytes)) = nudge::bench::io::repair_torn_tail(&args.records).map_err(|e| usage(e.to_string()))? {
+                eprintln!("{}: dropped the torn line {line} ({bytes} bytes); its trial runs again", args.records.display());
+            }
+        }
         plan.done = read_done(&args.records, &plan)?;
     }
     let total_here = {

@@ -47,6 +47,7 @@ struct Report<'a> {
     obstacles: Vec<ObstacleReport<'a>>,
     workspace: Region,
     start_problems: Vec<String>,
+    warnings: &'a [String],
 }
 
 #[derive(Serialize)]
@@ -113,6 +114,7 @@ pub fn run(args: InspectArgs) -> Result<Outcome, nudge::Error> {
         obstacles: s.obstacles.iter().map(|o| ObstacleReport { name: &o.name, kind: &o.kind, pose: o.pose, size: o.size }).collect(),
         workspace: s.workspace,
         start_problems: start_problems(&loaded),
+        warnings: &s.warnings,
     };
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report).expect("serialisable"));
@@ -151,6 +153,9 @@ pub fn run(args: InspectArgs) -> Result<Outcome, nudge::Error> {
             let name = if o.name.is_empty() { "(unnamed)" } else { o.name };
             println!("{:<16} {:<9} {:<24} {:.3} {:.3} {:.3}", name, o.kind, pose_text(&o.pose), o.size[0], o.size[1], o.size[2]);
         }
+    }
+    for w in report.warnings {
+        println!("warning: {w}");
     }
     if !report.start_problems.is_empty() {
         println!();

@@ -155,6 +155,9 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     if scene.targets().next().is_none() {
         return Err(nudge::Error::Usage(format!("{}: no object has a goal (add a site goal_<object>), so there is nothing to plan", args.scene.display())));
     }
+    for w in &scene.warnings {
+        eprintln!("nudge: warning: {}: {w}", args.scene.display());
+    }
     let problems = super::inspect::start_problems(&loaded);
     if let Some(p) = problems.first() {
         return Err(nudge::Error::Usage(format!("{}: invalid start state: {p}", args.scene.display())));

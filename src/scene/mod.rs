@@ -170,6 +170,9 @@ pub struct Scene {
     pub robot: Robot,
     pub objects: Vec<Object>,
     pub obstacles: Vec<Obstacle>,
+    /// Things the scene says that it probably does not mean (one line each; `inspect` and
+    /// `plan` print them): a static obstacle the robot cannot collide with but objects can.
+    pub warnings: Vec<String>,
     /// Plane geoms (the floor).
     pub floors: Vec<usize>,
     pub workspace: Region,
@@ -444,6 +447,16 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
         });
     }
 
+    // A static obstacle whose contype/conaffinity bits never meet the robot's is passed through
+    // by the robot (and the planner plans through it), while objects stop at it.
+    let meets = |a: usize, b: usize| v.geom_contype(a)[0] & v.geom_conaffinity(b)[0] != 0 || v.geom_contype(b)[0] & v.geom_conaffinity(a)[0] != 0;
+    let object_geoms: Vec<usize> = objects.iter().flat_map(|o| o.geoms.iter().copied()).collect();
+    let warnings: Vec<String> = obstacles
+        .iter()
+        .filter(|o| v.npair() == 0 && !robot_geoms.iter().any(|&r| meets(r, o.geom)) && object_geoms.iter().any(|&g| meets(g, o.geom)))
+        .map(|o| format!("static obstacle {}: the robot cannot collide with it (no contype/conaffinity bit in common with the robot's geoms), so the robot passes through it while objects stop at it", v.geom_label(o.geom)))
+        .collect();
+
     // --- start ---
     let (start_source, start_qpos) = match (0..v.nkey()).find(|&k| v.key_name(k) == "start") {
         Some(k) => {
@@ -485,6 +498,7 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
         },
         objects,
         obstacles,
+        warnings,
         floors,
         workspace,
         start_source,
