@@ -61,8 +61,9 @@ fn one_line(message: &str) -> String {
 /// Compiles `path`, turning MuJoCo's compile errors and warnings into [`SceneError`]s.
 ///
 /// mujoco-rs's loader drops the warning text that MuJoCo leaves in its error buffer when the
-/// model still compiles, so the XML is first compiled here through the C API to see it, then
-/// loaded through mujoco-rs (a few milliseconds twice, once per scene).
+/// model still compiles, so the XML is compiled here through the C API to see it. The compiled
+/// model is then handed to mujoco-rs as its binary (MJB) image, a copy of the compiled arrays:
+/// the scene is compiled once (MuJoCo's compile time grows with the square of the body count).
 pub fn compile(path: &Path) -> Result<MjModel, SceneError> {
     let text = path.to_str().ok_or_else(|| SceneError::BadPath { path: path.into() })?;
     let c_path = CString::new(text).map_err(|_| SceneError::BadPath { path: path.into() })?;
@@ -81,15 +82,24 @@ pub fn compile(path: &Path) -> Result<MjModel, SceneError> {
     if raw.is_null() {
         return Err(SceneError::Compile { path: path.into(), message });
     }
-    // SAFETY: raw came from mj_loadXML and is not used after this.
-    unsafe { ffi::mj_deleteModel(raw) };
     if !message.is_empty() {
         warnings.insert(0, message);
     }
     if !warnings.is_empty() {
+        // SAFETY: raw came from mj_loadXML and is not used after this.
+        unsafe { ffi::mj_deleteModel(raw) };
         return Err(SceneError::CompileWarning { path: path.into(), message: one_line(&warnings.join("\n")) });
     }
-    let model = MjModel::from_xml(path).map_err(|e| SceneError::Compile { path: path.into(), message: one_line(&e.to_string()) });
+    // SAFETY: raw is a valid compiled model; the image buffer has the size MuJoCo asks for, and
+    // raw is deleted once, after the image is written.
+    let image = unsafe {
+        let size = ffi::mj_sizeModel(raw);
+        let mut image = vec![0u8; size as usize];
+        ffi::mj_saveModel(raw, std::ptr::null(), image.as_mut_ptr() as *mut std::os::raw::c_void, size);
+        ffi::mj_deleteModel(raw);
+        image
+    };
+    let model = MjModel::from_buffer(&image).map_err(|e| SceneError::Compile { path: path.into(), message: one_line(&e.to_string()) });
     take_warnings();
     model
 }
