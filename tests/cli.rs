@@ -529,10 +529,8 @@ fn bad_physics_overrides_are_bad_input() {
 fn a_plan_that_cannot_be_written_is_bad_input_naming_the_file() {
     let t = TempDir::with_scenes("unwritable");
     let out = simulate(t.path(), PUSH_ONE, &["0.3,0,0,1"], "no/such/folder/plan.json", &[]);
-    // simulate reports each action on stderr as it goes; the error is the last line.
-    assert_eq!(out.code, 2, "{out:?}");
-    let last = out.stderr.lines().last().unwrap_or("");
-    assert!(last.starts_with("nudge: error: no/such/folder/plan.json: cannot write the plan"), "{out:?}");
+    // Checked before anything is simulated: the error is the only line.
+    assert_bad_input(&out, &["no/such/folder/plan.json", "cannot write here", "does not exist"], "unwritable output");
 }
 
 #[test]
