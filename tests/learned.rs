@@ -62,7 +62,8 @@ fn learned_plans_are_deterministic() {
 }
 
 fn assert_refused(models: &Path, needle: &str) {
-    let out = models.join("plan.json");
+    // The plan goes beside, not into, the model folder (which may not exist).
+    let out = models.with_extension("plan.json");
     let o = plan_with(models, &out, &[]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
