@@ -25,12 +25,17 @@ fn main() -> ExitCode {
     match cli::run(args) {
         Ok(cli::Outcome::Success) => ExitCode::SUCCESS,
         Ok(cli::Outcome::Failure(message)) => {
-            eprintln!("nudge: {message}");
+            eprintln!("nudge: {}", one_line(&message));
             ExitCode::from(1)
         }
         Err(e) => {
-            eprintln!("nudge: error: {e}");
+            eprintln!("nudge: error: {}", one_line(&e.to_string()));
             ExitCode::from(e.exit_code() as u8)
         }
     }
+}
+
+/// A message is one line, whatever it quotes: a name in a scene may hold a line break.
+fn one_line(message: &str) -> String {
+    message.replace('\r', "\\r").replace('\n', "\\n")
 }
