@@ -91,7 +91,7 @@ pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
     let actions: Vec<(Action, plan::ActionKind, Vec<f64>)> = input.actions.iter().map(|a| (Action { ctrl: a.ctrl, push_steps: a.push_steps }, a.kind, a.qpos.clone())).collect();
 
     let search_steps = input.stats.get("first_solution_mj_steps").and_then(|v| v.as_u64());
-    let budget = args.steps.unwrap_or_else(|| search_steps.map_or(params.shortcut_max_steps, |s| ((s as f64 * params.shortcut_step_ratio) as u64).min(params.shortcut_max_steps)));
+    let budget = args.steps.unwrap_or_else(|| search_steps.map_or(params.shortcut_max_steps, |s| planner::shortcut_budget(&params, s)));
     let root = nudge::guidance::default_models_root();
     let guidance_name = match (&args.guidance, &args.models) {
         (Some(g), _) => g.clone(),

@@ -99,7 +99,7 @@ pub(crate) fn search_loop(algorithm: Algorithm, search: &mut Search, progress: &
 }
 
 /// The shortcut budget after a search that took `search_steps` MuJoCo steps to its solution.
-fn shortcut_budget(params: &PlannerParams, search_steps: u64) -> u64 {
+pub fn shortcut_budget(params: &PlannerParams, search_steps: u64) -> u64 {
     ((search_steps as f64 * params.shortcut_step_ratio) as u64).min(params.shortcut_max_steps)
 }
 
@@ -137,13 +137,18 @@ pub fn plan<'a>(
             search.stats.improve_time_s = t.elapsed().as_secs_f64();
         }
     }
+    close_stats(&mut search, &actions, started);
+    PlanResult { solved, actions, stats: search.stats }
+}
+
+/// The statistics of the plan written, once shortcutting (and improvement) are done.
+fn close_stats(search: &mut Search, actions: &[EdgeStep], started: std::time::Instant) {
     search.stats.shortcut_attempts = search.stats.shortcut.attempts.iter().map(|(_, n)| n).sum();
     search.stats.shortcuts_accepted = search.stats.shortcut.accepted.iter().map(|(_, n)| n).sum();
     search.stats.plan_actions = actions.len();
-    search.stats.plan_duration = seconds(&actions);
+    search.stats.plan_duration = motion_steps(actions) as f64 * search.timestep();
     search.stats.planning_time_s = started.elapsed().as_secs_f64();
     search.finish_stats();
-    PlanResult { solved, actions, stats: search.stats }
 }
 
 /// Why an existing plan cannot be shortcut.
@@ -211,12 +216,7 @@ pub fn shortcut_existing<'a>(
     let actions = shortcut::shortcut(&mut search, &start, path, budget_steps, &mut sc, progress);
     search.stats.shortcut = sc;
     search.stats.shortcut_time_s = started.elapsed().as_secs_f64();
-    search.stats.shortcut_attempts = search.stats.shortcut.attempts.iter().map(|(_, n)| n).sum();
-    search.stats.shortcuts_accepted = search.stats.shortcut.accepted.iter().map(|(_, n)| n).sum();
-    search.stats.plan_actions = actions.len();
-    search.stats.plan_duration = seconds(&actions);
-    search.stats.planning_time_s = started.elapsed().as_secs_f64();
-    search.finish_stats();
+    close_stats(&mut search, &actions, started);
     Ok(PlanResult { solved: true, actions, stats: search.stats })
 }
 
