@@ -105,7 +105,14 @@ fn oversized_requests_and_fixed_batch_networks_are_refused_not_panicked_on() {
         refused(&dir, &["datagen", "--robot", "mjcf/robots/gripper.xml", "--samples", n, "--out", "d.npz"], &["--samples", "at most"], &[]);
     }
     let models = repo().join("tests/fixtures/hostile/model_fixed_batch");
-    refused(&dir, &["plan", "scenes/push_one.xml", "--models", models.to_str().unwrap(), "--out", "p.json"], &["generator.onnx", "batch dimension must be dynamic"], &[]);
+    refused(&dir, &["plan", "scenes/push_one.xml", "--models", models.to_str().unwrap(), "--out", "p.json"], &["generator.onnx", "is fixed at 2", "must be dynamic"], &[]);
+    // A model.json naming an output the graph does not have (the fuzzer's find: it panicked).
+    let renamed = dir.join("model_renamed");
+    common::copy_dir(&repo().join("tests/fixtures/model_tiny"), &renamed);
+    let json = std::fs::read_to_string(renamed.join("model.json")).unwrap().replace("\"action\"", "\"actin\"");
+    assert!(json.contains("\"actin\""), "the fixture names the policy's output 'action'");
+    std::fs::write(renamed.join("model.json"), json).unwrap();
+    refused(&dir, &["plan", "scenes/push_one.xml", "--models", "model_renamed", "--out", "p.json"], &["policy.onnx", "no output named 'actin'"], &[]);
 }
 
 #[test]

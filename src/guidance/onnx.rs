@@ -99,7 +99,30 @@ fn open_session(spec: &NetworkSpec) -> Result<Session, ModelError> {
     let builder = Session::builder(env).map_err(onnx)?;
     // One thread per session: the planners parallelise over trials, not inside a query.
     let mut builder = builder.with_intra_threads(1).map_err(|e| ModelError::Onnx { path: spec.file.clone(), message: e.to_string() })?;
-    builder.commit_from_file(&spec.file).map_err(onnx)
+    let session = builder.commit_from_file(&spec.file).map_err(onnx)?;
+    check_signature(&session, spec)?;
+    Ok(session)
+}
+
+/// The graph has the inputs and the output that model.json names, each with a dynamic first
+/// (batch) dimension: the planner asks for `generator_tries` states at once, the evaluation for
+/// hundreds, and a query that does not fit must not be the first to find out.
+fn check_signature(session: &Session, spec: &NetworkSpec) -> Result<(), ModelError> {
+    let bad = |message: String| ModelError::Onnx { path: spec.file.clone(), message };
+    let names = |outlets: &[ort::value::Outlet]| outlets.iter().map(|o| o.name().to_string()).collect::<Vec<_>>();
+    let check = |outlets: &[ort::value::Outlet], name: &str, what: &str| -> Result<(), ModelError> {
+        let o = outlets.iter().find(|o| o.name() == name).ok_or_else(|| bad(format!("the graph has no {what} named '{name}' (model.json names it; the graph's are {:?})", names(outlets))))?;
+        if let Some(first) = o.dtype().tensor_shape().and_then(|s| s.first().copied()) {
+            if first > 0 {
+                return Err(bad(format!("the batch dimension of {what} '{name}' is fixed at {first}; it must be dynamic")));
+            }
+        }
+        Ok(())
+    };
+    for (name, _) in &spec.inputs {
+        check(session.inputs(), name, "input")?;
+    }
+    check(session.outputs(), &spec.output.0, "output")
 }
 
 /// Reads model.json of a model folder (no networks loaded).
@@ -236,7 +259,7 @@ impl LearnedGenerator {
         let z = Tensor::from_array(([n, self.latent], z)).map_err(|e| e.to_string())?;
         let c = Tensor::from_array(([n, 7usize], c)).map_err(|e| e.to_string())?;
         let out = self.session.run(ort::inputs!["z" => z, "cond" => c]).map_err(|e| e.to_string())?;
-        let (shape, data) = out[self.spec.output.0.as_str()].try_extract_tensor::<f32>().map_err(|e| e.to_string())?;
+        let (shape, data) = out.get(self.spec.output.0.as_str()).ok_or_else(|| format!("the graph has no output named '{}' (model.json names it)", self.spec.output.0))?.try_extract_tensor::<f32>().map_err(|e| e.to_string())?;
         if shape.len() != 2 || shape[0] as usize != n || shape[1] != 4 {
             return Err(format!("output shape {shape:?}, expected [{n}, 4]"));
         }
@@ -268,7 +291,7 @@ impl LearnedPolicy {
         let flat: Vec<f32> = obs.iter().flat_map(|o| o.iter().copied()).collect();
         let t = Tensor::from_array(([n, 11usize], flat)).map_err(|e| e.to_string())?;
         let out = self.session.run(ort::inputs!["obs" => t]).map_err(|e| e.to_string())?;
-        let (shape, data) = out[self.spec.output.0.as_str()].try_extract_tensor::<f32>().map_err(|e| e.to_string())?;
+        let (shape, data) = out.get(self.spec.output.0.as_str()).ok_or_else(|| format!("the graph has no output named '{}' (model.json names it)", self.spec.output.0))?.try_extract_tensor::<f32>().map_err(|e| e.to_string())?;
         if shape.len() != 2 || shape[0] as usize != n || shape[1] != 4 {
             return Err(format!("output shape {shape:?}, expected [{n}, 4]"));
         }
