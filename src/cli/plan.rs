@@ -35,12 +35,8 @@ pub struct PlanArgs {
     /// The random seed; the same scene, flags and seed give the same plan.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// A TOML file of planner parameters (README, "Planner parameters").
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// One planner parameter, KEY=VALUE (repeatable; overrides --config).
-    #[arg(long = "param", value_name = "KEY=VALUE")]
-    pub params: Vec<String>,
+    #[command(flatten)]
+    pub parameters: ParamArgs,
     /// Where to write the plan (written also when no solution is found).
     #[arg(long, default_value = "plan.json")]
     pub out: PathBuf,
@@ -49,6 +45,18 @@ pub struct PlanArgs {
     pub quiet: bool,
     #[command(flatten)]
     pub physics: PhysicsArgs,
+}
+
+/// Planner parameters from a file and from the command line (`plan`, `shortcut`).
+#[derive(Args, Debug)]
+pub struct ParamArgs {
+    /// A TOML file of planner parameters (README, "Planner parameters").
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// One planner parameter, KEY=VALUE (repeatable; overrides --config), for example
+    /// `shortcutters=carry,steer`.
+    #[arg(long = "param", value_name = "KEY=VALUE")]
+    pub params: Vec<String>,
 }
 
 /// The budget flags, which win over --config and --param.
@@ -145,11 +153,11 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     let settings = args.physics.settings()?;
     let budget = Budget { iterations: args.iterations, time_limit_s: args.time_limit, step_limit: args.step_limit };
     let mut inputs: Vec<(&std::path::Path, &'static str)> = vec![(&args.scene, "scene")];
-    if let Some(c) = &args.config {
+    if let Some(c) = &args.parameters.config {
         inputs.push((c, "config"));
     }
     nudge::files::check_output(&args.out, &inputs)?;
-    let params = planner_params(args.config.as_ref(), &args.params, budget)?;
+    let params = planner_params(args.parameters.config.as_ref(), &args.parameters.params, budget)?;
     let loaded = nudge::open_scene(&args.scene, &overrides)?;
     let scene = loaded.scene.clone();
     if scene.targets().next().is_none() {

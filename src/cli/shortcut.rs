@@ -33,13 +33,8 @@ pub struct ShortcutArgs {
     /// The random seed (default: the plan's).
     #[arg(long)]
     pub seed: Option<u64>,
-    /// A TOML file of planner parameters (README, "Planner parameters").
-    #[arg(long)]
-    pub config: Option<PathBuf>,
-    /// One planner parameter, KEY=VALUE (repeatable; overrides --config), for example
-    /// `shortcutters=carry,steer`.
-    #[arg(long = "param", value_name = "KEY=VALUE")]
-    pub params: Vec<String>,
+    #[command(flatten)]
+    pub parameters: super::plan::ParamArgs,
     /// No progress messages.
     #[arg(long, short)]
     pub quiet: bool,
@@ -58,11 +53,11 @@ impl Progress for Messages {
 }
 
 pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
-    let params = super::plan::planner_params(args.config.as_ref(), &args.params, Default::default())?;
+    let params = super::plan::planner_params(args.parameters.config.as_ref(), &args.parameters.params, Default::default())?;
     let input = Plan::read(&args.plan)?;
     let scene_path = args.scene.clone().unwrap_or_else(|| input.resolve_scene(&args.plan));
     let mut inputs: Vec<(&std::path::Path, &'static str)> = vec![(&args.plan, "plan"), (&scene_path, "scene")];
-    if let Some(c) = &args.config {
+    if let Some(c) = &args.parameters.config {
         inputs.push((c, "config"));
     }
     nudge::files::check_output(&args.out, &inputs)?;

@@ -45,18 +45,23 @@ pub(crate) fn route(search: &mut Search, at: &RestState, start: &Pose2, goal: &P
     let mut out = Vec::new();
     let mut i = 0;
     let n = path.len();
+    // What the line from path[i] to path[j] may touch: the first leaves, the last closes in.
+    let touch = |i: usize, j: usize| match (i == 0, j == n - 1) {
+        (true, true) => combine(ends.first, ends.last),
+        (true, false) => ends.first,
+        (false, true) => ends.last,
+        (false, false) => Touch::Nothing,
+    };
     while i + 1 < n {
         let mut j = n - 1;
         while j > i + 1 {
-            let t = if i == 0 && j == n - 1 { combine(ends.first, ends.last) } else if i == 0 { ends.first } else if j == n - 1 { ends.last } else { Touch::Nothing };
-            if line_is_free(search, at, &path[i], &path[j], t) {
+            if line_is_free(search, at, &path[i], &path[j], touch(i, j)) {
                 break;
             }
             j -= 1;
         }
         if j == i + 1 {
-            let t = if i == 0 && j == n - 1 { combine(ends.first, ends.last) } else if i == 0 { ends.first } else if j == n - 1 { ends.last } else { Touch::Nothing };
-            if !line_is_free(search, at, &path[i], &path[j], t) {
+            if !line_is_free(search, at, &path[i], &path[j], touch(i, j)) {
                 return None;
             }
         }
