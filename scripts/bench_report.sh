@@ -48,9 +48,19 @@ for robot in gripper disk; do
         ./target/release/nudge eval-guidance --robot "mjcf/robots/$robot.xml" --attempts 60 --seed 1 \
             --picture "results/fig2a_$robot.svg" 2>/dev/null
         echo
+        # The files the figures are of (tests/learned.rs checks them against models/).
+        python3 - "models/$robot/model.json" <<'PY'
+import json, sys
+files = json.load(open(sys.argv[1]))["files"]
+print("Models: " + ", ".join("`%s` %s" % (k, files[k]["sha256"][:16]) for k in sorted(files)) + ".")
+PY
+        echo
         echo "![Fig. 2a, $robot](results/fig2a_$robot.svg)"
         echo
     } >> "$generated"
+    # The quick table tests/eval_guidance.rs compares the shipped models with.
+    ./target/release/nudge eval-guidance --robot "mjcf/robots/$robot.xml" --attempts 6 --seed 1 --json \
+        > "results/eval_quick_$robot.json"
 done
 python3 - "$generated" <<'PY'
 import sys, re

@@ -13,7 +13,7 @@ fn bin() -> &'static str {
 
 fn copy_model(to: &Path) {
     std::fs::create_dir_all(to).unwrap();
-    for f in ["model.json", "generator.onnx", "policy.onnx"] {
+    for f in ["model.json", "generator.onnx", "policy.onnx", "forward_mu.onnx", "forward_sigma2.onnx"] {
         std::fs::copy(Path::new("tests/fixtures/model_tiny").join(f), to.join(f)).unwrap();
     }
 }
@@ -184,6 +184,9 @@ fn every_shipped_model_matches_the_codes_input_layout_and_its_robot() {
         let dir = nudge::guidance::onnx::find_for_robot(&root, &loaded.scene).unwrap_or_else(|| panic!("no shipped model for the robot of {scene}"));
         assert_eq!(dir.file_name().unwrap(), robot, "{scene}");
         let (mut generator, mut policy) = nudge::guidance::onnx::load(&dir, &loaded.scene).unwrap_or_else(|e| panic!("models/{robot}: {e}"));
+        // The shipped guidance selects states and refines actions with the forward models.
+        generator.set_selection(Some(nudge::guidance::onnx::Selection::DEFAULT)).unwrap_or_else(|e| panic!("models/{robot}: {e}"));
+        policy.set_refinement(true).unwrap_or_else(|e| panic!("models/{robot}: {e}"));
         let (object, at) = (&loaded.scene.objects[0], loaded.scene.start_objects[0]);
         let query = nudge::guidance::ObjectQuery { object: at, desired: nudge::geometry::Pose2::new(at.x + 0.3, at.y, 0.0), properties: &object.properties };
         let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1);
@@ -194,5 +197,35 @@ fn every_shipped_model_matches_the_codes_input_layout_and_its_robot() {
         let limits = nudge::guidance::ActionLimits { velocity: loaded.scene.robot.velocity_limits, duration: [0.05, 0.6] };
         let c = policy.action(&samples[0], &query, &limits);
         assert!(c.ctrl.iter().all(|v| v.is_finite()) && c.duration.is_finite(), "models/{robot}: {c:?}");
+    }
+}
+
+/// The quick evaluation table committed beside BENCHMARKS.md (`scripts/bench_report.sh`
+/// writes both from the shipped models) must be what the shipped models give now, and the
+/// generated section of BENCHMARKS.md must name the shipped files: a model retrained without
+/// regenerating the report fails here.
+#[test]
+fn the_committed_evaluation_figures_are_those_of_the_shipped_models() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let benchmarks = std::fs::read_to_string(repo.join("BENCHMARKS.md")).unwrap();
+    for robot in ["gripper", "disk"] {
+        let model: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(repo.join(format!("models/{robot}/model.json"))).unwrap()).unwrap();
+        let files = model["files"].as_object().unwrap();
+        let mut names: Vec<&String> = files.keys().collect();
+        names.sort();
+        let line = format!("Models: {}.", names.iter().map(|k| format!("`{k}` {}", &files[k.as_str()]["sha256"].as_str().unwrap()[..16])).collect::<Vec<_>>().join(", "));
+        assert!(benchmarks.contains(&line), "BENCHMARKS.md does not name the shipped models/{robot} ({line}): run scripts/bench_report.sh");
+        let out = Command::new(bin()).args(["eval-guidance", "--robot", &format!("mjcf/robots/{robot}.xml"), "--attempts", "6", "--seed", "1", "--json"]).current_dir(repo).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let now: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).unwrap();
+        let committed: Vec<serde_json::Value> = serde_json::from_str(&std::fs::read_to_string(repo.join(format!("results/eval_quick_{robot}.json"))).unwrap()).unwrap();
+        assert_eq!(now.len(), committed.len(), "{robot}: rows");
+        for (a, b) in now.iter().zip(&committed) {
+            assert_eq!((&a["class"], &a["guidance"]), (&b["class"], &b["guidance"]), "{robot}");
+            // Exact on this machine; the slack allows for ONNX Runtime's float paths on other CPUs.
+            let gain = (a["mean_gain"].as_f64().unwrap() - b["mean_gain"].as_f64().unwrap()).abs();
+            let closer = (a["closer"].as_i64().unwrap() - b["closer"].as_i64().unwrap()).abs();
+            assert!(gain < 0.01 && closer <= 1, "{robot} {} {}: now {a}, committed {b} (run scripts/bench_report.sh)", a["class"], a["guidance"]);
+        }
     }
 }

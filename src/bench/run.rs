@@ -49,8 +49,8 @@ pub fn parse_configurations(text: &str) -> Result<Vec<Configuration>, String> {
             None => return Err(format!("configuration '{part}': expected ALGORITHM:GUIDANCE (e.g. slice-rrt:simple) or rrt")),
         };
         algorithm.parse::<Algorithm>()?;
-        if algorithm != "rrt" && guidance != "simple" && guidance != "learned" {
-            return Err(format!("configuration '{part}': guidance must be simple or learned"));
+        if algorithm != "rrt" {
+            crate::guidance::parse_name(guidance).map_err(|e| format!("configuration '{part}': {e}"))?;
         }
         let c = Configuration { algorithm: algorithm.into(), guidance: if algorithm == "rrt" { "none".into() } else { guidance.into() } };
         if !out.contains(&c) {

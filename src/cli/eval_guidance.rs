@@ -23,6 +23,10 @@ pub struct EvalArgs {
     /// Write Fig. 2a (generated robot poses for a desired push) to this SVG.
     #[arg(long)]
     pub picture: Option<PathBuf>,
+    /// The guidances to compare, comma-separated: simple, learned, or a GENERATOR/POLICY mix
+    /// such as learned/simple.
+    #[arg(long, default_value = "learned,simple", value_delimiter = ',')]
+    pub guidance: Vec<String>,
     /// Print JSON instead of a Markdown table.
     #[arg(long)]
     pub json: bool,
@@ -40,7 +44,7 @@ pub fn run(args: EvalArgs) -> Result<Outcome, nudge::Error> {
     let scene = probe.scene.clone();
     let root = guidance::default_models_root();
     let mut guidances = Vec::new();
-    for name in ["learned", "simple"] {
+    for name in &args.guidance {
         let (g, p) = guidance::build(name, &scene, args.models.as_deref(), &root).map_err(nudge::Error::Usage)?;
         guidances.push((name.to_string(), g, p));
     }

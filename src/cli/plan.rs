@@ -15,8 +15,9 @@ pub struct PlanArgs {
     /// slice-rrt (the paper's Algorithm 1), hybrid-rrt (King et al.) or rrt (naive).
     #[arg(long, default_value = "slice-rrt")]
     pub algorithm: Algorithm,
-    /// simple (hand-made generator and policy) or learned (ONNX models); default: learned
-    /// when models/ holds a model trained for the scene's robot, else simple.
+    /// simple (hand-made generator and policy), learned (ONNX models), or a GENERATOR/POLICY
+    /// mix such as learned/simple; default: learned when models/ holds a model trained for the
+    /// scene's robot, else simple.
     #[arg(long)]
     pub guidance: Option<String>,
     /// A model folder for learned guidance (default: the one under models/ for this robot).
@@ -178,6 +179,11 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
         (None, None) => nudge::guidance::default_name(&scene, &root).to_string(),
     };
     let (mut generator, mut policy) = nudge::guidance::build(&guidance_name, &scene, args.models.as_deref(), &root).map_err(nudge::Error::Usage)?;
+    if !args.quiet {
+        for note in nudge::guidance::notes(&guidance_name, &scene, args.models.as_deref(), &root) {
+            eprintln!("nudge: note: {}: {note}", args.scene.display());
+        }
+    }
     let guidance = Guidance { name: guidance_name.clone(), generator: generator.as_mut(), policy: policy.as_mut() };
 
     let stop = Arc::new(AtomicBool::new(false));

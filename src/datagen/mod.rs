@@ -128,7 +128,16 @@ impl WorldParts {
     /// # Errors
     /// The temporary file cannot be written, or the world does not compile.
     pub fn build(&self, object_geom: &str, tag: &str) -> Result<crate::scene::LoadedScene, DatagenError> {
-        let xml = world_xml(&self.table, &self.robot, &self.actuators, object_geom);
+        self.build_with(object_geom, "", tag)
+    }
+
+    /// [`build`](Self::build) with more of the world: `extra` is MJCF placed in `<worldbody>`
+    /// after the object (walls, other objects).
+    ///
+    /// # Errors
+    /// The temporary file cannot be written, or the world does not compile.
+    pub fn build_with(&self, object_geom: &str, extra: &str, tag: &str) -> Result<crate::scene::LoadedScene, DatagenError> {
+        let xml = world_xml(&self.table, &self.robot, &self.actuators, object_geom, extra);
         let file = std::env::temp_dir().join(format!("nudge-world-{}-{tag}.xml", std::process::id()));
         std::fs::write(&file, xml).map_err(|source| DatagenError::Write { path: file.clone(), source })?;
         let loaded = crate::scene::load(&file);
@@ -137,7 +146,7 @@ impl WorldParts {
     }
 }
 
-fn world_xml(table: &Path, robot: &Path, actuators: &Path, object_geom: &str) -> String {
+fn world_xml(table: &Path, robot: &Path, actuators: &Path, object_geom: &str, extra: &str) -> String {
     format!(
         r#"<mujoco model="datagen">
   <include file="{table}"/>
@@ -149,6 +158,7 @@ fn world_xml(table: &Path, robot: &Path, actuators: &Path, object_geom: &str) ->
       <freejoint/>
       {object_geom}
     </body>
+    {extra}
   </worldbody>
   <include file="{actuators}"/>
 </mujoco>

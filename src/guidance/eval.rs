@@ -13,12 +13,47 @@ use serde::Serialize;
 
 /// Object classes of the evaluation (MJCF geom of class "object"; half-height 0.03 m).
 pub const CLASSES: [(&str, &str); 5] = [
-    ("box", r#"<geom class="object" type="box" size="0.05 0.05 0.03" mass="0.2" friction="0.4 0.005 0.0001"/>"#),
+    ("box", BOX),
     ("heavy box", r#"<geom class="object" type="box" size="0.05 0.05 0.03" mass="1.0" friction="0.8 0.005 0.0001"/>"#),
     ("sliding box", r#"<geom class="object" type="box" size="0.05 0.05 0.03" mass="0.1" friction="0.05 0.005 0.0001"/>"#),
     ("cylinder", r#"<geom class="object" type="cylinder" size="0.05 0.03" mass="0.3" friction="0.4 0.005 0.0001"/>"#),
     ("wide box", r#"<geom class="object" type="box" size="0.08 0.04 0.03" mass="0.3" friction="0.3 0.005 0.0001"/>"#),
 ];
+
+const BOX: &str = r#"<geom class="object" type="box" size="0.05 0.05 0.03" mass="0.2" friction="0.4 0.005 0.0001"/>"#;
+
+/// One evaluation case: an object class, what else is in the world, and the directions (rad,
+/// from +x, an interval) the desired displacements are drawn from.
+#[derive(Clone, Copy, Debug)]
+pub struct Case {
+    pub name: &'static str,
+    pub object_geom: &'static str,
+    pub extra: &'static str,
+    pub directions: [f64; 2],
+}
+
+/// The cases: the five classes on an open floor, and two with obstacles the guidance cannot
+/// see (it is conditioned on the pushed object alone): the box 1 cm from a static wall on its
+/// +x side, pushed along the wall (+y, up to 30 degrees into it: the robot cannot stand
+/// between box and wall, so pushes away from the wall are impossible), and the box touching
+/// a second, free box on its +x side, pushed anywhere.
+pub fn cases() -> Vec<Case> {
+    let full = [-std::f64::consts::PI, std::f64::consts::PI];
+    let mut out: Vec<Case> = CLASSES.iter().map(|&(name, object_geom)| Case { name, object_geom, extra: "", directions: full }).collect();
+    out.push(Case {
+        name: "box at a wall",
+        object_geom: BOX,
+        extra: r#"<geom name="eval_wall" class="wall" pos="0.085 0 0.05" size="0.025 0.5 0.05"/>"#,
+        directions: [std::f64::consts::FRAC_PI_3, std::f64::consts::FRAC_PI_2],
+    });
+    out.push(Case {
+        name: "box against a box",
+        object_geom: BOX,
+        extra: r#"<body name="neighbour" pos="0.1005 0 0.03"><freejoint/><geom class="object" type="box" size="0.05 0.05 0.03" mass="0.2" friction="0.4 0.005 0.0001"/></body>"#,
+        directions: full,
+    });
+    out
+}
 
 #[derive(Clone, Debug, Serialize)]
 pub struct EvalRow {
@@ -38,12 +73,12 @@ impl EvalRow {
     }
 }
 
-/// Desired object positions (at 0.1–0.3 m in a uniform direction), shared by every guidance
-/// so that they meet the same problems.
-fn desired_positions(n: usize, rng: &mut ChaCha8Rng) -> Vec<Pose2> {
+/// Desired object positions (at 0.1–0.3 m in a direction uniform in `directions`), shared by
+/// every guidance so that they meet the same problems.
+fn desired_positions(n: usize, directions: [f64; 2], rng: &mut ChaCha8Rng) -> Vec<Pose2> {
     (0..n)
         .map(|_| {
-            let b: f64 = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
+            let b: f64 = rng.gen_range(directions[0]..directions[1]);
             let dist = rng.gen_range(0.1..0.3);
             Pose2::new(dist * b.cos(), dist * b.sin(), 0.0)
         })
@@ -76,14 +111,15 @@ fn start_for(loaded: &LoadedScene, sim: &mut MujocoPropagator, goal: &Pose2) -> 
 /// The robot's world cannot be built.
 pub fn evaluate(parts: &WorldParts, guidances: &mut [(String, Box<dyn Generator + Send>, Box<dyn Policy + Send>)], n: usize, seed: u64) -> Result<Vec<EvalRow>, DatagenError> {
     let mut rows = Vec::new();
-    for (ci, (class, geom)) in CLASSES.iter().enumerate() {
-        let loaded = parts.build(geom, &format!("eval-{ci}"))?;
+    for (ci, case) in cases().iter().enumerate() {
+        let class = case.name;
+        let loaded = parts.build_with(case.object_geom, case.extra, &format!("eval-{ci}"))?;
         let scene = loaded.scene.clone();
         let props = scene.objects[0].properties;
         let mut sim = MujocoPropagator::new(&loaded, PropagationSettings::default());
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(ci as u64);
-        let set = desired_positions(n, &mut rng);
+        let set = desired_positions(n, case.directions, &mut rng);
         let limits = ActionLimits { velocity: scene.robot.velocity_limits, duration: [0.05, 0.6] };
         for (gi, (name, generator, policy)) in guidances.iter_mut().enumerate() {
             let mut grng = ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9_7f4a_7c15);

@@ -92,24 +92,100 @@ pub fn default_name(scene: &Scene, models_root: &std::path::Path) -> &'static st
     }
 }
 
-/// Builds the named guidance for a scene's robot: `simple`, or `learned` from `models` (a
-/// model folder) or else the folder under `models_root` trained for this robot.
+/// The guidance names every command accepts: the two pairs, and `GENERATOR/POLICY` mixes.
+/// Generators: `simple`, `learned` (the GAN's proposals, selected by the forward models),
+/// `gan` (the GAN's samples as they come, the paper's generator); policies: `simple`,
+/// `learned`. The mixes tell which half of a pair makes a difference.
+pub const NAMES: [&str; 11] = ["simple", "learned", "gan/dpg", "gan/learned", "learned/dpg", "learned/simple", "gan/simple", "simple/learned", "simple/dpg", "simple/simple", "learned/learned"];
+
+/// Splits a guidance name into (generator, policy) kinds: `simple` -> (simple, simple),
+/// `gan/learned` -> (gan, learned).
+///
+/// # Errors
+/// A name that is not one of [`NAMES`].
+pub fn parse_name(name: &str) -> Result<(&str, &str), String> {
+    let (g, p) = name.split_once('/').unwrap_or((name, name));
+    let generator = ["simple", "learned", "gan"].contains(&g) && (name.contains('/') || g != "gan");
+    let policy = ["simple", "learned", "dpg"].contains(&p) && (name.contains('/') || p != "dpg");
+    if generator && policy {
+        Ok((g, p))
+    } else {
+        Err(format!("guidance '{name}': expected simple, learned or GENERATOR/POLICY (generator simple, learned or gan; policy simple, learned or dpg)"))
+    }
+}
+
+/// Builds the named guidance for a scene's robot ([`NAMES`]): `simple`, or `learned` from
+/// `models` (a model folder) or else the folder under `models_root` trained for this robot, or
+/// a `GENERATOR/POLICY` mix.
 ///
 /// # Errors
 /// An unknown name, or learned guidance whose models are missing, broken or for another robot.
 pub fn build(name: &str, scene: &Scene, models: Option<&std::path::Path>, models_root: &std::path::Path) -> Result<(Box<dyn Generator + Send>, Box<dyn Policy + Send>), String> {
-    match name {
-        "simple" => Ok((Box::new(simple::SimpleGenerator::new(scene.robot.push_face)), Box::new(simple::SimplePolicy))),
-        "learned" => {
-            let dir = match models {
-                Some(d) => d.to_path_buf(),
-                None => onnx::find_for_robot(models_root, scene).ok_or_else(|| {
-                    format!("--guidance learned: no model under {} was trained for this scene's robot (train one: README, \"Learned guidance\")", models_root.display())
-                })?,
-            };
-            let (g, p) = onnx::load(&dir, scene).map_err(|e| e.to_string())?;
-            Ok((Box::new(g), Box::new(p)))
+    let (generator_kind, policy_kind) = parse_name(name)?;
+    let learned = if generator_kind != "simple" || policy_kind != "simple" {
+        let dir = match models {
+            Some(d) => d.to_path_buf(),
+            None => onnx::find_for_robot(models_root, scene).ok_or_else(|| {
+                format!("--guidance {name}: no model under {} was trained for this scene's robot (train one: README, \"Learned guidance\")", models_root.display())
+            })?,
+        };
+        Some(onnx::load(&dir, scene).map_err(|e| e.to_string())?)
+    } else {
+        None
+    };
+    let (learned_generator, learned_policy) = match learned {
+        Some((g, p)) => (Some(g), Some(p)),
+        None => (None, None),
+    };
+    let generator: Box<dyn Generator + Send> = match learned_generator.filter(|_| generator_kind != "simple") {
+        Some(mut g) => {
+            g.set_selection((generator_kind == "learned").then_some(onnx::Selection::DEFAULT))?;
+            Box::new(g)
         }
-        other => Err(format!("--guidance '{other}': expected simple or learned")),
+        None => Box::new(simple::SimpleGenerator::new(scene.robot.push_face)),
+    };
+    let policy: Box<dyn Policy + Send> = match learned_policy.filter(|_| policy_kind != "simple") {
+        Some(mut p) => {
+            p.set_refinement(policy_kind == "learned")?;
+            Box::new(p)
+        }
+        None => Box::new(simple::SimplePolicy),
+    };
+    Ok((generator, policy))
+}
+
+/// What a user should know about the named guidance on this scene: one line per object that
+/// lies outside the learned model's training range (and so gets the simple pair). Empty for
+/// simple guidance, or when the model cannot be found (`build` reports that).
+pub fn notes(name: &str, scene: &Scene, models: Option<&std::path::Path>, models_root: &std::path::Path) -> Vec<String> {
+    let Ok((generator, policy)) = parse_name(name) else { return Vec::new() };
+    if generator == "simple" && policy == "simple" {
+        return Vec::new();
+    }
+    let dir = match models {
+        Some(d) => Some(d.to_path_buf()),
+        None => onnx::find_for_robot(models_root, scene),
+    };
+    dir.and_then(|d| onnx::objects_outside_domain(&d, scene).ok()).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn guidance_names_split_into_generator_and_policy() {
+        assert_eq!(parse_name("simple").unwrap(), ("simple", "simple"));
+        assert_eq!(parse_name("learned").unwrap(), ("learned", "learned"));
+        assert_eq!(parse_name("learned/simple").unwrap(), ("learned", "simple"));
+        assert_eq!(parse_name("simple/learned").unwrap(), ("simple", "learned"));
+        assert_eq!(parse_name("gan/learned").unwrap(), ("gan", "learned"));
+        assert_eq!(parse_name("gan/dpg").unwrap(), ("gan", "dpg"));
+        for bad in ["", "mpc", "gan", "dpg", "learned/", "/simple", "learned/gan", "dpg/learned", "simple/learned/simple", "Learned"] {
+            assert!(parse_name(bad).is_err(), "{bad}");
+        }
+        for n in NAMES {
+            assert!(parse_name(n).is_ok());
+        }
     }
 }

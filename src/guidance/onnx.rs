@@ -16,7 +16,8 @@
 
 use super::{ActionLimits, Command, Generator, ObjectQuery, Policy};
 use crate::geometry::Pose2;
-use crate::guidance::simple::standard_normal;
+use crate::guidance::simple::{standard_normal, SimpleGenerator, SimplePolicy};
+use crate::scene::PhysicalProperties;
 use crate::scene::Scene;
 use ort::session::Session;
 use ort::value::Tensor;
@@ -42,6 +43,7 @@ pub enum ModelError {
 }
 
 /// What model.json says about one network file.
+#[derive(Clone)]
 struct NetworkSpec {
     file: PathBuf,
     inputs: Vec<(String, usize)>,
@@ -177,17 +179,224 @@ impl DisplacementRange {
     }
 }
 
+/// The object properties a model was trained on (model.json's `nu_ranges`): half-extents,
+/// mass and floor friction, each a closed range. Outside it the networks extrapolate, and
+/// measured in planning they do badly (a 0.46 m long movable wall against the data's
+/// 0.06-0.16 m objects), so the learned guidance hands such objects to the simple pair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Domain {
+    pub half_x: [f64; 2],
+    pub half_y: [f64; 2],
+    pub mass: [f64; 2],
+    pub friction: [f64; 2],
+}
+
+impl Domain {
+    /// How far outside a range a value may lie and still count as inside (relative to the
+    /// range's width): the recorded ranges are the data's extremes, not the sampling bounds.
+    const SLACK: f64 = 0.02;
+
+    fn from_json(json: &serde_json::Value, path: &Path) -> Result<Option<Domain>, ModelError> {
+        let Some(r) = json.get("nu_ranges") else { return Ok(None) };
+        let range = |k: &str| -> Result<[f64; 2], ModelError> {
+            let get = |b: &str| r.pointer(&format!("/{k}/{b}")).and_then(serde_json::Value::as_f64).filter(|v| v.is_finite());
+            match (get("min"), get("max")) {
+                (Some(lo), Some(hi)) if lo <= hi => Ok([lo, hi]),
+                _ => Err(invalid(path, format!("nu_ranges.{k} needs finite min <= max"))),
+            }
+        };
+        Ok(Some(Domain { half_x: range("half_x")?, half_y: range("half_y")?, mass: range("mass_kg")?, friction: range("friction")? }))
+    }
+
+    /// What of `p` lies outside the domain, e.g. "half_y 0.230 m (trained 0.030-0.080)";
+    /// empty when all of it is inside.
+    pub fn outside(&self, p: &PhysicalProperties) -> Vec<String> {
+        let mut out = Vec::new();
+        for (name, unit, v, r) in [("half_x", " m", p.half_extents[0], self.half_x), ("half_y", " m", p.half_extents[1], self.half_y), ("mass", " kg", p.mass, self.mass), ("friction", "", p.friction, self.friction)] {
+            let slack = Self::SLACK * (r[1] - r[0]);
+            if v < r[0] - slack || v > r[1] + slack {
+                out.push(format!("{name} {v:.3}{unit} (trained {:.3}-{:.3})", r[0], r[1]));
+            }
+        }
+        out
+    }
+
+    pub fn contains(&self, p: &PhysicalProperties) -> bool {
+        self.outside(p).is_empty()
+    }
+}
+
+/// One line per object of `scene` outside the domain of the model in `dir` (empty when the
+/// model records no domain or every object is inside).
+///
+/// # Errors
+/// model.json cannot be read or its `nu_ranges` are malformed.
+pub fn objects_outside_domain(dir: &Path, scene: &Scene) -> Result<Vec<String>, ModelError> {
+    let (_, json) = read_info(dir)?;
+    let Some(domain) = Domain::from_json(&json, &dir.join("model.json"))? else { return Ok(Vec::new()) };
+    Ok(scene
+        .objects
+        .iter()
+        .filter_map(|o| {
+            let why = domain.outside(&o.properties);
+            (!why.is_empty()).then(|| format!("object '{}' lies outside the learned model's training range ({}): the simple generator and policy handle it", o.name, why.join(", ")))
+        })
+        .collect())
+}
+
+/// The learned generator: the conditional GAN (Eq. 6-7), and optionally a selection step
+/// that draws more GAN samples than asked for and keeps those with a low expected distance
+/// L_theta (Eq. 2) under the forward models and the policy.
 pub struct LearnedGenerator {
     session: Session,
     spec: NetworkSpec,
     latent: usize,
     range: Option<DisplacementRange>,
+    scorer: Option<Scorer>,
+    selection: Option<Selection>,
+    domain: Option<Domain>,
+    /// Serves objects outside `domain`.
+    fallback: SimpleGenerator,
+}
+
+/// How the learned generator picks its states among the GAN's proposals.
+///
+/// The GAN was trained to mimic MCMC samples of p(x_r) ∝ exp(-L_theta(x_r)/T), and it does so
+/// loosely (its samples' mean L is a third higher than the MCMC's, and the states it proposes
+/// are often too far from the object for one push). Drawing `proposals` samples and keeping
+/// `n` of them with probability ∝ exp(-L/temperature) (Gumbel top-k, without replacement)
+/// moves the samples towards that target at the cost of one batched pass of the policy and
+/// the two forward models. `temperature` 0 keeps the `n` lowest.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Selection {
+    pub proposals: usize,
+    pub temperature: f64,
+}
+
+impl Selection {
+    /// The shipped setting (BENCHMARKS.md, "Learned guidance": measured against others).
+    pub const DEFAULT: Selection = Selection { proposals: 16, temperature: 1e-3 };
+}
+
+/// f_mu and f_sigma2 with the weights of Eq. (2): the expected distance of actions.
+struct ForwardModels {
+    mu: Session,
+    mu_spec: NetworkSpec,
+    sigma2: Session,
+    sigma2_spec: NetworkSpec,
+    /// The weights w of Eq. (2) on (x, y, yaw), from model.json's `distance_weights`.
+    weights: [f64; 3],
+}
+
+impl ForwardModels {
+    /// Σ_j w_j (σ²_j + (μ_j − goal_j)²) for each row of `x` (12 columns: robot x, y, cos, sin;
+    /// nu; action), all in the object's frame.
+    fn expected_distance(&mut self, x: Vec<f32>, goal: [f32; 3]) -> Result<Vec<f64>, String> {
+        let mu = run_single(&mut self.mu, &self.mu_spec, x.clone(), 12, 3).map_err(|e| format!("{}: {e}", self.mu_spec.file.display()))?;
+        let sigma2 = run_single(&mut self.sigma2, &self.sigma2_spec, x, 12, 3).map_err(|e| format!("{}: {e}", self.sigma2_spec.file.display()))?;
+        Ok(mu
+            .chunks(3)
+            .zip(sigma2.chunks(3))
+            .map(|(m, v)| (0..3).map(|j| self.weights[j] * (v[j] as f64 + (m[j] as f64 - goal[j] as f64).powi(2))).sum())
+            .collect())
+    }
+}
+
+/// The forward models and a second copy of the policy: what scoring a robot state by Eq. (2)
+/// needs.
+struct Scorer {
+    policy: Session,
+    policy_spec: NetworkSpec,
+    forward: ForwardModels,
+}
+
+/// Runs a network with one input of `width` columns on `rows` (row-major) and returns its
+/// output of `out` columns, row-major.
+fn run_single(session: &mut Session, spec: &NetworkSpec, rows: Vec<f32>, width: usize, out: usize) -> Result<Vec<f32>, String> {
+    let n = rows.len() / width;
+    let t = Tensor::from_array(([n, width], rows)).map_err(|e| e.to_string())?;
+    let input = spec.inputs[0].0.as_str();
+    let outputs = session.run(ort::inputs![input => t]).map_err(|e| e.to_string())?;
+    let (shape, data) = outputs.get(spec.output.0.as_str()).ok_or_else(|| format!("the graph has no output named '{}' (model.json names it)", spec.output.0))?.try_extract_tensor::<f32>().map_err(|e| e.to_string())?;
+    if shape.len() != 2 || shape[0] as usize != n || shape[1] as usize != out {
+        return Err(format!("output shape {shape:?}, expected [{n}, {out}]"));
+    }
+    Ok(data.to_vec())
+}
+
+impl Scorer {
+    /// L_theta for robot states `local` (object frame) under condition `cond` (the desired
+    /// displacement and nu), with the policy's action from each: Σ_j w_j (σ²_j + (μ_j − d_j)²).
+    fn expected_distance(&mut self, cond: &[f32; 7], local: &[Pose2]) -> Result<Vec<f64>, String> {
+        let robot = |r: &Pose2| [r.x as f32, r.y as f32, r.yaw.cos() as f32, r.yaw.sin() as f32];
+        let obs: Vec<f32> = local.iter().flat_map(|r| robot(r).into_iter().chain(cond.iter().copied())).collect();
+        let actions = run_single(&mut self.policy, &self.policy_spec, obs, 11, 4).map_err(|e| format!("{}: {e}", self.policy_spec.file.display()))?;
+        let x: Vec<f32> = local.iter().zip(actions.chunks(4)).flat_map(|(r, u)| robot(r).into_iter().chain(cond[3..].iter().copied()).chain(u.iter().copied())).collect();
+        self.forward.expected_distance(x, [cond[0], cond[1], cond[2]])
+    }
+}
+
+/// Indices of `n` of the candidates with losses `loss`, drawn without replacement with
+/// probability ∝ exp(-loss / temperature) (Gumbel top-k), best key first; temperature 0 (or a
+/// loss that is not finite) ranks by loss alone, ties by index.
+pub fn select_low_loss(loss: &[f64], temperature: f64, n: usize, rng: &mut dyn RngCore) -> Vec<usize> {
+    use rand::Rng;
+    let mut keyed: Vec<(f64, usize)> = loss
+        .iter()
+        .enumerate()
+        .map(|(i, &l)| {
+            let l = if l.is_finite() { l } else { f64::INFINITY };
+            if temperature > 0.0 {
+                let u: f64 = rng.gen_range(f64::MIN_POSITIVE..1.0);
+                (-l / temperature - (-u.ln()).ln(), i)
+            } else {
+                (-l, i)
+            }
+        })
+        .collect();
+    keyed.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    keyed.into_iter().take(n).map(|(_, i)| i).collect()
 }
 
 pub struct LearnedPolicy {
     session: Session,
     spec: NetworkSpec,
     range: Option<DisplacementRange>,
+    /// Objects outside it get the simple policy's action.
+    domain: Option<Domain>,
+    /// With refinement on, the forward models that score the candidate actions.
+    forward: Option<ForwardModels>,
+    refine: bool,
+    /// The action range the networks were trained on (model.json `action_limits`): the
+    /// candidates stay inside it.
+    speed_max: f64,
+    duration: [f64; 2],
+}
+
+/// Candidate actions around the policy's `u` (object frame: vx, vy, vyaw, duration) for a robot
+/// at `robot` (object frame) and an object to go to `goal` (x, y): the policy's own action first,
+/// then its direction, that direction turned by ±0.15 rad, and the line from the robot to the
+/// goal, each at 100 and 60 % of `speed_max` for 6 durations spread over `duration`; all
+/// keep the policy's turning rate.
+///
+/// Why: measured under the forward models (BENCHMARKS.md, "Learned guidance"), the 64 x 64 DPG
+/// policy stops short of the optimum of Eq. (2) — from behind a box it drives at half speed
+/// where a full-speed push of the right length has a third of its expected distance — so the
+/// planner asks the same models to compare it with these neighbours and takes the best.
+pub fn refinement_candidates(u: [f64; 4], robot: [f64; 2], goal: [f64; 2], speed_max: f64, duration: [f64; 2]) -> Vec<[f64; 4]> {
+    let mut out = vec![u];
+    let own = if u[0].hypot(u[1]) > 1e-9 { u[1].atan2(u[0]) } else { (goal[1] - robot[1]).atan2(goal[0] - robot[0]) };
+    let aim = (goal[1] - robot[1]).atan2(goal[0] - robot[0]);
+    for heading in [own, own + 0.15, own - 0.15, aim] {
+        for fraction in [1.0, 0.6] {
+            let v = speed_max * fraction;
+            for k in 0..6 {
+                let d = duration[0] + (duration[1] - duration[0]) * (k as f64 + 1.0) / 6.0;
+                out.push([v * heading.cos(), v * heading.sin(), u[2], d]);
+            }
+        }
+    }
+    out
 }
 
 /// Loads the generator and policy of a model folder, checking that it was trained for the
@@ -204,6 +413,7 @@ pub fn load(dir: &Path, scene: &Scene) -> Result<(LearnedGenerator, LearnedPolic
     }
     let gen = network_spec(&json, "generator", dir, &path)?;
     let pol = network_spec(&json, "policy", dir, &path)?;
+    let pol_for_scorer = pol.clone();
     let latent = gen.inputs.iter().find(|(n, _)| n == "z").map(|(_, w)| *w).ok_or_else(|| invalid(&path, "the generator needs an input 'z'"))?;
     if info.latent != 0 && info.latent != latent {
         return Err(invalid(&path, format!("generator.latent_dim {} differs from input z's width {latent}", info.latent)));
@@ -218,8 +428,16 @@ pub fn load(dir: &Path, scene: &Scene) -> Result<(LearnedGenerator, LearnedPolic
     expect(&gen, &[("z", latent), ("cond", 7)], 4, "generator")?;
     expect(&pol, &[("obs", 11)], 4, "policy")?;
     let range = DisplacementRange::from_json(&json, &path)?;
-    let generator = LearnedGenerator { session: open_session(&gen)?, spec: gen, latent, range };
-    let policy = LearnedPolicy { session: open_session(&pol)?, spec: pol, range };
+    let domain = Domain::from_json(&json, &path)?;
+    let fallback = SimpleGenerator::new(scene.robot.push_face);
+    let generator = LearnedGenerator { session: open_session(&gen)?, spec: gen, latent, range, scorer: None, selection: None, domain, fallback };
+    let limits = json.get("action_limits");
+    let speed_max = limits.and_then(|l| l.get("speed_max_m_s")).and_then(serde_json::Value::as_f64).filter(|v| v.is_finite() && *v > 0.0).unwrap_or(0.6);
+    let duration = match limits.and_then(|l| l.get("duration_s")).and_then(|d| d.as_array()).map(|d| d.iter().filter_map(serde_json::Value::as_f64).collect::<Vec<_>>()) {
+        Some(d) if d.len() == 2 && d[0].is_finite() && d[1].is_finite() && 0.0 < d[0] && d[0] < d[1] => [d[0], d[1]],
+        _ => [0.05, 0.6],
+    };
+    let policy = LearnedPolicy { session: open_session(&pol)?, spec: pol, range, domain, forward: open_forward(&json, dir, &path)?, refine: false, speed_max, duration };
     // Dry runs catch graphs whose real shapes disagree with model.json, and, at two batch
     // sizes, graphs whose batch dimension is fixed (the planner asks for `generator_tries`
     // states at once, the evaluation for hundreds): such a graph is refused here, not at the
@@ -232,7 +450,70 @@ pub fn load(dir: &Path, scene: &Scene) -> Result<(LearnedGenerator, LearnedPolic
         g.run(&[0.0; 7], n, &mut rand_chacha::ChaCha8Rng::seed_from_u64_const(0)).map_err(|m| ModelError::Onnx { path: g.spec.file.clone(), message: batch(m) })?;
         p.run(&vec![[0.0; 11]; n]).map_err(|m| ModelError::Onnx { path: p.spec.file.clone(), message: batch(m) })?;
     }
+    g.scorer = open_scorer(&json, dir, &path, &pol_for_scorer)?;
     Ok((g, p))
+}
+
+/// The forward models of a model folder whose model.json lists both (`None` when it lists
+/// neither), checked by a dry run at two batch sizes.
+fn open_forward(json: &serde_json::Value, dir: &Path, path: &Path) -> Result<Option<ForwardModels>, ModelError> {
+    let listed = |k: &str| json.get("files").and_then(|f| f.get(k)).is_some();
+    if !listed("forward_mu") && !listed("forward_sigma2") {
+        return Ok(None);
+    }
+    let mu_spec = network_spec(json, "forward_mu", dir, path)?;
+    let sigma2_spec = network_spec(json, "forward_sigma2", dir, path)?;
+    for (spec, what) in [(&mu_spec, "forward_mu"), (&sigma2_spec, "forward_sigma2")] {
+        if spec.inputs.len() != 1 || spec.inputs[0].1 != 12 || spec.output.1 != 3 {
+            return Err(invalid(path, format!("{what}: expected one input of width 12 and an output of width 3")));
+        }
+    }
+    let weights = match json.get("distance_weights").and_then(|w| w.as_array()) {
+        Some(w) if w.len() == 3 && w.iter().all(|v| v.as_f64().is_some_and(|v| v.is_finite() && v >= 0.0)) => [0, 1, 2].map(|j| w[j].as_f64().unwrap_or(0.0)),
+        Some(_) => return Err(invalid(path, "distance_weights must be three finite weights >= 0")),
+        None => [1.0, 1.0, 0.1],
+    };
+    let mut forward = ForwardModels { mu: open_session(&mu_spec)?, mu_spec, sigma2: open_session(&sigma2_spec)?, sigma2_spec, weights };
+    for n in [1, 3] {
+        let row = [-0.1f32, 0.0, 1.0, 0.0, 0.05, 0.05, 0.2, 0.4, 0.3, 0.0, 0.0, 0.3];
+        forward.expected_distance(row.repeat(n), [0.1, 0.0, 0.0]).map_err(|m| invalid(path, format!("the forward models at batch size {n}: {}", m.split_whitespace().collect::<Vec<_>>().join(" "))))?;
+    }
+    Ok(Some(forward))
+}
+
+/// The generator's scorer: the forward models and a second session of the policy.
+fn open_scorer(json: &serde_json::Value, dir: &Path, path: &Path, policy: &NetworkSpec) -> Result<Option<Scorer>, ModelError> {
+    let Some(forward) = open_forward(json, dir, path)? else { return Ok(None) };
+    Ok(Some(Scorer { policy: open_session(policy)?, policy_spec: policy.clone(), forward }))
+}
+
+impl LearnedPolicy {
+    /// Turns refinement on (the best of the policy's action and its neighbours under the
+    /// forward models) or off (the DPG policy's action as it is).
+    ///
+    /// # Errors
+    /// Refinement asked of a model without forward models.
+    pub fn set_refinement(&mut self, on: bool) -> Result<(), String> {
+        if on && self.forward.is_none() {
+            return Err(format!("{}: the model has no forward models (files.forward_mu, files.forward_sigma2), so its policy cannot be refined; use the dpg policy", self.spec.file.display()));
+        }
+        self.refine = on;
+        Ok(())
+    }
+}
+
+impl LearnedGenerator {
+    /// Turns the selection step on (`Some`) or off (`None`: the GAN's samples as they come).
+    ///
+    /// # Errors
+    /// Selection asked of a model without forward models.
+    pub fn set_selection(&mut self, selection: Option<Selection>) -> Result<(), String> {
+        if selection.is_some() && self.scorer.is_none() {
+            return Err(format!("{}: the model has no forward models (files.forward_mu, files.forward_sigma2), so its generator cannot select; use the gan generator", self.spec.file.display()));
+        }
+        self.selection = selection;
+        Ok(())
+    }
 }
 
 trait SeedConst {
@@ -272,13 +553,31 @@ impl Generator for LearnedGenerator {
         self.sample_many(query, 1, rng)[0]
     }
     fn sample_many(&mut self, query: &ObjectQuery, n: usize, rng: &mut dyn RngCore) -> Vec<Pose2> {
-        let cond = condition(query, self.range);
-        match self.run(&cond, n.max(1), rng) {
-            Ok(local) => local.iter().map(|l| query.object.compose(l)).collect(),
-            // The dry runs at load time checked the graph at two batch sizes (so its batch
-            // dimension is dynamic); a failure here is not input-driven.
-            Err(e) => panic!("generator {} failed at run time: {e}", self.spec.file.display()),
+        if self.domain.is_some_and(|d| !d.contains(query.properties)) {
+            return self.fallback.sample_many(query, n, rng);
         }
+        let cond = condition(query, self.range);
+        let n = n.max(1);
+        let drawn = match self.selection {
+            Some(sel) if sel.proposals > n => sel.proposals,
+            _ => n,
+        };
+        // The dry runs at load time checked every graph at two batch sizes (so their batch
+        // dimensions are dynamic); a failure here is not input-driven.
+        let local = match self.run(&cond, drawn, rng) {
+            Ok(local) => local,
+            Err(e) => panic!("generator {} failed at run time: {e}", self.spec.file.display()),
+        };
+        let chosen: Vec<usize> = match (self.selection, self.scorer.as_mut()) {
+            (Some(sel), Some(scorer)) if drawn > n => match scorer.expected_distance(&cond, &local) {
+                Ok(loss) => {
+                    select_low_loss(&loss, sel.temperature, n, rng)
+                }
+                Err(e) => panic!("generator selection failed at run time: {e}"),
+            },
+            _ => (0..n).collect(),
+        };
+        chosen.iter().map(|&i| query.object.compose(&local[i])).collect()
     }
     fn name(&self) -> &str {
         "learned"
@@ -301,13 +600,27 @@ impl LearnedPolicy {
 
 impl Policy for LearnedPolicy {
     fn action(&mut self, robot: &Pose2, q: &ObjectQuery, limits: &ActionLimits) -> Command {
+        if self.domain.is_some_and(|d| !d.contains(q.properties)) {
+            return SimplePolicy.action(robot, q, limits);
+        }
         let r = q.object.relative(robot);
         let c = condition(q, self.range);
         let obs = [r.x as f32, r.y as f32, r.yaw.cos() as f32, r.yaw.sin() as f32, c[0], c[1], c[2], c[3], c[4], c[5], c[6]];
-        let out = match self.run(&[obs]) {
+        let mut out = match self.run(&[obs]) {
             Ok(o) => o[0],
             Err(e) => panic!("policy {} failed at run time: {e}", self.spec.file.display()),
         };
+        if let (true, Some(forward)) = (self.refine, self.forward.as_mut()) {
+            let candidates = refinement_candidates(out, [r.x, r.y], [c[0] as f64, c[1] as f64], self.speed_max, self.duration);
+            let x: Vec<f32> = candidates.iter().flat_map(|u| obs[..4].iter().copied().chain(c[3..].iter().copied()).chain(u.iter().map(|&v| v as f32))).collect();
+            match forward.expected_distance(x, [c[0], c[1], c[2]]) {
+                Ok(loss) => {
+                    let best = loss.iter().enumerate().fold(0, |b, (i, l)| if *l < loss[b] { i } else { b });
+                    out = candidates[best];
+                }
+                Err(e) => panic!("policy refinement failed at run time: {e}"),
+            }
+        }
         let v = q.object.rotate_out([out[0], out[1]]);
         Command { ctrl: limits.clamp_velocity([v[0], v[1], out[2]]), duration: limits.clamp_duration(out[3]) }
     }
@@ -331,6 +644,47 @@ mod tests {
         // within the range, nothing changes
         let inside = Pose2::new(0.1, 0.2, -0.3);
         assert_eq!(r.clamp(inside), inside);
+    }
+
+    #[test]
+    fn selection_keeps_the_lowest_losses_at_zero_temperature_and_prefers_them_above_it() {
+        use rand::SeedableRng;
+        let loss = [0.5, 0.1, f64::NAN, 0.3, 0.1, 0.9];
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        assert_eq!(select_low_loss(&loss, 0.0, 3, &mut rng), vec![1, 4, 3], "ties by index, NaN last");
+        assert_eq!(select_low_loss(&loss, 0.0, 10, &mut rng).len(), loss.len(), "never more than there are");
+        // Above zero: drawn without replacement, low losses far more often first.
+        let mut first = [0usize; 6];
+        for _ in 0..2000 {
+            let pick = select_low_loss(&loss, 0.1, 2, &mut rng);
+            assert_eq!(pick.len(), 2);
+            assert_ne!(pick[0], pick[1]);
+            first[pick[0]] += 1;
+        }
+        assert_eq!(first[2], 0, "a NaN loss is never preferred");
+        assert!(first[1] + first[4] > 1400 && first[5] < 100, "{first:?}");
+        // One seed, one choice.
+        let a = select_low_loss(&loss, 0.1, 3, &mut rand_chacha::ChaCha8Rng::seed_from_u64(9));
+        assert_eq!(a, select_low_loss(&loss, 0.1, 3, &mut rand_chacha::ChaCha8Rng::seed_from_u64(9)));
+    }
+
+    #[test]
+    fn the_domain_names_what_lies_outside_it() {
+        let p = Path::new("model.json");
+        let json = serde_json::json!({"nu_ranges": {"half_x": {"min": 0.03, "max": 0.08}, "half_y": {"min": 0.03, "max": 0.08}, "mass_kg": {"min": 0.05, "max": 1.0}, "friction": {"min": 0.05, "max": 1.0}}});
+        let d = Domain::from_json(&json, p).unwrap().unwrap();
+        let mut props = PhysicalProperties { mass: 0.2, friction: 0.5, half_extents: [0.05, 0.05], shape: crate::scene::ShapeKind::Box };
+        assert!(d.contains(&props));
+        props.half_extents = [0.025, 0.23];
+        let why = d.outside(&props);
+        assert_eq!(why.len(), 2, "{why:?}");
+        assert!(why[1].starts_with("half_y 0.230 m (trained 0.030-0.080)"), "{why:?}");
+        // Within the slack of the recorded extremes counts as inside.
+        props.half_extents = [0.0805, 0.05];
+        assert!(d.contains(&props));
+        assert_eq!(Domain::from_json(&serde_json::json!({}), p).unwrap(), None);
+        let bad = serde_json::json!({"nu_ranges": {"half_x": {"min": 0.08, "max": 0.03}}});
+        assert!(Domain::from_json(&bad, p).unwrap_err().to_string().contains("nu_ranges.half_x"));
     }
 
     #[test]
