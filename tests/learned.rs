@@ -229,3 +229,20 @@ fn the_committed_evaluation_figures_are_those_of_the_shipped_models() {
         }
     }
 }
+
+/// An object outside the shipped model's training range is named in a note, and the plan still
+/// runs (the simple pair serves it); objects inside get no note.
+#[test]
+fn plan_notes_objects_outside_the_models_training_range() {
+    let t = TempDir::new("domain-note");
+    let run = |scene: &str| {
+        let out = Command::new(bin()).args(["plan", scene, "--iterations", "2", "--time-limit", "0", "--out"]).arg(t.join("p.json")).current_dir(env!("CARGO_MANIFEST_DIR")).output().unwrap();
+        assert!(out.status.code().is_some_and(|c| c <= 1), "{scene}: {out:?}");
+        String::from_utf8_lossy(&out.stderr).to_string()
+    };
+    let wall = run("scenes/movable_wall.xml");
+    let notes: Vec<&str> = wall.lines().filter(|l| l.contains("outside the learned model's training range")).collect();
+    assert_eq!(notes.len(), 1, "{wall}");
+    assert!(notes[0].starts_with("nudge: note: scenes/movable_wall.xml: object 'movable_wall'") && notes[0].contains("half_y 0.230 m (trained 0.030-0.080)"), "{wall}");
+    assert!(!run("scenes/slalom.xml").contains("training range"));
+}

@@ -209,7 +209,7 @@ fn bad_planning_input_exits_2_with_its_own_message() {
         (&["tests/fixtures/plan_start_in_wall.xml"], "touching static obstacle 'wall'"),
         (&["tests/fixtures/plan_start_outside_workspace.xml"], "object 'box' starts outside the workspace"),
         (&["scenes/push_one.xml", "--algorithm", "astar"], "unknown algorithm"),
-        (&["scenes/push_one.xml", "--guidance", "magic"], "expected simple or learned"),
+        (&["scenes/push_one.xml", "--guidance", "magic"], "expected simple, learned or GENERATOR/POLICY"),
         (&["scenes/push_one.xml", "--param", "goal_bias=2"], "goal_bias must be a probability"),
         (&["scenes/push_one.xml", "--param", "gaol_bias=0.2"], "unknown field"),
         (&["scenes/push_one.xml", "--param", "goal_bias"], "expected KEY=VALUE"),

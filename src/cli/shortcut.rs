@@ -24,7 +24,8 @@ pub struct ShortcutArgs {
     /// steps the plan's search took to its first solution, at most `shortcut_max_steps`).
     #[arg(long)]
     pub steps: Option<u64>,
-    /// simple or learned guidance for the carry and oracle shortcutters (default: the plan's).
+    /// The guidance for the carry and oracle shortcutters: simple, learned or a
+    /// GENERATOR/POLICY mix (default: the plan's).
     #[arg(long)]
     pub guidance: Option<String>,
     /// A model folder for learned guidance (default: the one under models/ for this robot).
@@ -91,7 +92,7 @@ pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
     let guidance_name = match (&args.guidance, &args.models) {
         (Some(g), _) => g.clone(),
         (None, Some(_)) => "learned".to_string(),
-        (None, None) if input.guidance == "learned" || input.guidance == "simple" => input.guidance.clone(),
+        (None, None) if nudge::guidance::parse_name(&input.guidance).is_ok() => input.guidance.clone(),
         (None, None) => nudge::guidance::default_name(&scene, &root).to_string(),
     };
     let (mut generator, mut policy) = nudge::guidance::build(&guidance_name, &scene, args.models.as_deref(), &root).map_err(nudge::Error::Usage)?;
