@@ -180,9 +180,11 @@ impl DisplacementRange {
 }
 
 /// The object properties a model was trained on (model.json's `nu_ranges`): half-extents,
-/// mass and floor friction, each a closed range. Outside it the networks extrapolate, and
-/// measured in planning they do badly (a 0.46 m long movable wall against the data's
-/// 0.06-0.16 m objects), so the learned guidance hands such objects to the simple pair.
+/// mass and floor friction, each a closed range, widened at both ends by half its width.
+/// Far outside it the networks extrapolate badly: measured in planning, movable_wall's
+/// 0.46 m wall (half-extent 0.23 m against the data's 0.03-0.08) made learned guidance 1.7x
+/// slower than handing the wall to the simple pair. Just outside they still help: abc's
+/// 0.2 m box (half-extent 0.1 m) planned faster with the networks than with the simple pair.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Domain {
     pub half_x: [f64; 2],
@@ -192,9 +194,9 @@ pub struct Domain {
 }
 
 impl Domain {
-    /// How far outside a range a value may lie and still count as inside (relative to the
-    /// range's width): the recorded ranges are the data's extremes, not the sampling bounds.
-    const SLACK: f64 = 0.02;
+    /// How far outside a range a value may lie and still count as inside, relative to the
+    /// range's width (see the type's comment for the measurements behind it).
+    const SLACK: f64 = 0.5;
 
     fn from_json(json: &serde_json::Value, path: &Path) -> Result<Option<Domain>, ModelError> {
         let Some(r) = json.get("nu_ranges") else { return Ok(None) };
@@ -676,12 +678,18 @@ mod tests {
         let mut props = PhysicalProperties { mass: 0.2, friction: 0.5, half_extents: [0.05, 0.05], shape: crate::scene::ShapeKind::Box };
         assert!(d.contains(&props));
         props.half_extents = [0.025, 0.23];
+        props.mass = 2.0;
         let why = d.outside(&props);
-        assert_eq!(why.len(), 2, "{why:?}");
-        assert!(why[1].starts_with("half_y 0.230 m (trained 0.030-0.080)"), "{why:?}");
-        // Within the slack of the recorded extremes counts as inside.
-        props.half_extents = [0.0805, 0.05];
+        assert_eq!(why.len(), 2, "half_x 0.025 lies within the slack: {why:?}");
+        assert!(why[0].starts_with("half_y 0.230 m (trained 0.030-0.080)"), "{why:?}");
+        assert!(why[1].starts_with("mass 2.000 kg (trained 0.050-1.000)"), "{why:?}");
+        props.mass = 0.2;
+        // Within the slack (half the range's width) beyond the recorded extremes counts as
+        // inside: abc's 0.2 m box, half-extent 0.1.
+        props.half_extents = [0.1, 0.05];
         assert!(d.contains(&props));
+        props.half_extents = [0.106, 0.05];
+        assert!(!d.contains(&props));
         assert_eq!(Domain::from_json(&serde_json::json!({}), p).unwrap(), None);
         let bad = serde_json::json!({"nu_ranges": {"half_x": {"min": 0.08, "max": 0.03}}});
         assert!(Domain::from_json(&bad, p).unwrap_err().to_string().contains("nu_ranges.half_x"));
