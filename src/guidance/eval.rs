@@ -8,6 +8,7 @@ use crate::physics::{Action, Contact, MujocoPropagator, PropagationSettings, Pro
 use crate::planner::steer;
 use crate::scene::LoadedScene;
 use rand::{Rng, SeedableRng};
+use sha2::Digest;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
@@ -34,8 +35,9 @@ pub struct Case {
 
 /// The cases: the five classes on an open floor, and two with obstacles the guidance cannot
 /// see (it is conditioned on the pushed object alone): the box 1 cm from a static wall on its
-/// +x side, pushed along the wall (+y, up to 30 degrees into it: the robot cannot stand
-/// between box and wall, so pushes away from the wall are impossible), and the box touching
+/// +x side, pushed along the wall (+y, up to 0.1 rad into it, so the targets lie at most 3 cm
+/// inside it: the robot cannot stand between box and wall, so pushes away from the wall are
+/// impossible, and pushes into it cannot move the box), and the box touching
 /// a second, free box on its +x side, pushed anywhere.
 pub fn cases() -> Vec<Case> {
     let full = [-std::f64::consts::PI, std::f64::consts::PI];
@@ -44,7 +46,7 @@ pub fn cases() -> Vec<Case> {
         name: "box at a wall",
         object_geom: BOX,
         extra: r#"<geom name="eval_wall" class="wall" pos="0.085 0 0.05" size="0.025 0.5 0.05"/>"#,
-        directions: [std::f64::consts::FRAC_PI_3, std::f64::consts::FRAC_PI_2],
+        directions: [std::f64::consts::FRAC_PI_2 - 0.1, std::f64::consts::FRAC_PI_2],
     });
     out.push(Case {
         name: "box against a box",
@@ -121,9 +123,12 @@ pub fn evaluate(parts: &WorldParts, guidances: &mut [(String, Box<dyn Generator 
         rng.set_stream(ci as u64);
         let set = desired_positions(n, case.directions, &mut rng);
         let limits = ActionLimits { velocity: scene.robot.velocity_limits, duration: [0.05, 0.6] };
-        for (gi, (name, generator, policy)) in guidances.iter_mut().enumerate() {
+        for (name, generator, policy) in guidances.iter_mut() {
             let mut grng = ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9_7f4a_7c15);
-            grng.set_stream((ci * 16 + gi) as u64);
+            // A guidance's stream follows its name, not its place in the list: the same name
+            // gives the same figures in any company.
+            let digest = sha2::Sha256::digest(format!("nudge-eval/1 {ci} {name}").as_bytes());
+            grng.set_stream(u64::from_le_bytes(digest[..8].try_into().expect("8 bytes")));
             let mut row = EvalRow { class: class.to_string(), guidance: name.clone(), attempts: n, closer: 0, mean_gain: 0.0, invalid: 0 };
             let rest = start_for(&loaded, &mut sim, &Pose2::new(-1.0, 0.0, 0.0));
             for desired in &set {

@@ -93,9 +93,12 @@ pub fn default_name(scene: &Scene, models_root: &std::path::Path) -> &'static st
 }
 
 /// The guidance names every command accepts: the two pairs, and `GENERATOR/POLICY` mixes.
-/// Generators: `simple`, `learned` (the GAN's proposals, selected by the forward models),
-/// `gan` (the GAN's samples as they come, the paper's generator); policies: `simple`,
-/// `learned`. The mixes tell which half of a pair makes a difference.
+/// Generators: `simple`, `learned` (the GAN's proposals, selected by the forward models;
+/// objects far outside the training range go to the simple generator), `gan` (the GAN's
+/// samples as they come, for any object: the paper's generator); policies: `simple`, `learned`
+/// (the DPG network's action refined under the forward models, the same range rule), `dpg`
+/// (the network's action as it comes: the paper's policy). The mixes tell which half of a
+/// pair makes a difference.
 pub const NAMES: [&str; 11] = ["simple", "learned", "gan/dpg", "gan/learned", "learned/dpg", "learned/simple", "gan/simple", "simple/learned", "simple/dpg", "simple/simple", "learned/learned"];
 
 /// Splits a guidance name into (generator, policy) kinds: `simple` -> (simple, simple),
@@ -140,6 +143,7 @@ pub fn build(name: &str, scene: &Scene, models: Option<&std::path::Path>, models
     let generator: Box<dyn Generator + Send> = match learned_generator.filter(|_| generator_kind != "simple") {
         Some(mut g) => {
             g.set_selection((generator_kind == "learned").then_some(onnx::Selection::DEFAULT))?;
+            g.set_guard(generator_kind == "learned");
             Box::new(g)
         }
         None => Box::new(simple::SimpleGenerator::new(scene.robot.push_face)),
@@ -147,6 +151,7 @@ pub fn build(name: &str, scene: &Scene, models: Option<&std::path::Path>, models
     let policy: Box<dyn Policy + Send> = match learned_policy.filter(|_| policy_kind != "simple") {
         Some(mut p) => {
             p.set_refinement(policy_kind == "learned")?;
+            p.set_guard(policy_kind == "learned");
             Box::new(p)
         }
         None => Box::new(simple::SimplePolicy),
@@ -155,11 +160,12 @@ pub fn build(name: &str, scene: &Scene, models: Option<&std::path::Path>, models
 }
 
 /// What a user should know about the named guidance on this scene: one line per object that
-/// lies outside the learned model's training range (and so gets the simple pair). Empty for
-/// simple guidance, or when the model cannot be found (`build` reports that).
+/// lies outside the learned model's training range (and so gets the simple pair where the
+/// guidance says `learned`). Empty when neither half is `learned`, or when the model cannot be
+/// found (`build` reports that).
 pub fn notes(name: &str, scene: &Scene, models: Option<&std::path::Path>, models_root: &std::path::Path) -> Vec<String> {
     let Ok((generator, policy)) = parse_name(name) else { return Vec::new() };
-    if generator == "simple" && policy == "simple" {
+    if generator != "learned" && policy != "learned" {
         return Vec::new();
     }
     let dir = match models {

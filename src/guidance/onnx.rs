@@ -95,7 +95,7 @@ fn network_spec(json: &serde_json::Value, key: &str, dir: &Path, path: &Path) ->
 fn open_session(spec: &NetworkSpec) -> Result<Session, ModelError> {
     let env = environment()?;
     if !spec.file.exists() {
-        return Err(ModelError::Missing { path: spec.file.clone() });
+        return Err(invalid(&spec.file, "the file does not exist (model.json lists it)"));
     }
     let onnx = |e: ort::Error| ModelError::Onnx { path: spec.file.clone(), message: e.to_string() };
     let builder = Session::builder(env).map_err(onnx)?;
@@ -241,7 +241,7 @@ pub fn objects_outside_domain(dir: &Path, scene: &Scene) -> Result<Vec<String>, 
         .iter()
         .filter_map(|o| {
             let why = domain.outside(&o.properties);
-            (!why.is_empty()).then(|| format!("object '{}' lies outside the learned model's training range ({}): the simple generator and policy handle it", o.name, why.join(", ")))
+            (!why.is_empty()).then(|| format!("object '{}' lies outside the learned model's training range ({}): the simple generator and policy stand in for the networks", o.name, why.join(", ")))
         })
         .collect())
 }
@@ -257,16 +257,20 @@ pub struct LearnedGenerator {
     scorer: Option<Scorer>,
     selection: Option<Selection>,
     domain: Option<Domain>,
+    /// Whether objects outside `domain` go to `fallback` (off: the GAN answers for any object).
+    guard: bool,
     /// Serves objects outside `domain`.
     fallback: SimpleGenerator,
 }
 
-/// How the learned generator picks its states among the GAN's proposals.
+/// How the learned generator picks its states among the GAN's proposals. A state is scored
+/// with the DPG policy's own action from it (not the refined one: scoring 16 states x 49
+/// candidates would cost a dozen times more).
 ///
 /// The GAN was trained to mimic MCMC samples of p(x_r) ∝ exp(-L_theta(x_r)/T), and it does so
 /// loosely (its samples' mean L is a third higher than the MCMC's, and the states it proposes
-/// are often too far from the object for one push). Drawing `proposals` samples and keeping
-/// `n` of them with probability ∝ exp(-L/temperature) (Gumbel top-k, without replacement)
+/// are often too far from the object for one push). Drawing `proposals` samples (at least 3n)
+/// and keeping `n` of them with probability ∝ exp(-L/temperature) (Gumbel top-k, without replacement)
 /// moves the samples towards that target at the cost of one batched pass of the policy and
 /// the two forward models. `temperature` 0 keeps the `n` lowest.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -364,8 +368,9 @@ pub struct LearnedPolicy {
     session: Session,
     spec: NetworkSpec,
     range: Option<DisplacementRange>,
-    /// Objects outside it get the simple policy's action.
+    /// With `guard` on, objects outside it get the simple policy's action.
     domain: Option<Domain>,
+    guard: bool,
     /// With refinement on, the forward models that score the candidate actions.
     forward: Option<ForwardModels>,
     refine: bool,
@@ -432,14 +437,14 @@ pub fn load(dir: &Path, scene: &Scene) -> Result<(LearnedGenerator, LearnedPolic
     let range = DisplacementRange::from_json(&json, &path)?;
     let domain = Domain::from_json(&json, &path)?;
     let fallback = SimpleGenerator::new(scene.robot.push_face);
-    let generator = LearnedGenerator { session: open_session(&gen)?, spec: gen, latent, range, scorer: None, selection: None, domain, fallback };
+    let generator = LearnedGenerator { session: open_session(&gen)?, spec: gen, latent, range, scorer: None, selection: None, domain, guard: false, fallback };
     let limits = json.get("action_limits");
     let speed_max = limits.and_then(|l| l.get("speed_max_m_s")).and_then(serde_json::Value::as_f64).filter(|v| v.is_finite() && *v > 0.0).unwrap_or(0.6);
     let duration = match limits.and_then(|l| l.get("duration_s")).and_then(|d| d.as_array()).map(|d| d.iter().filter_map(serde_json::Value::as_f64).collect::<Vec<_>>()) {
         Some(d) if d.len() == 2 && d[0].is_finite() && d[1].is_finite() && 0.0 < d[0] && d[0] < d[1] => [d[0], d[1]],
         _ => [0.05, 0.6],
     };
-    let policy = LearnedPolicy { session: open_session(&pol)?, spec: pol, range, domain, forward: open_forward(&json, dir, &path)?, refine: false, speed_max, duration };
+    let policy = LearnedPolicy { session: open_session(&pol)?, spec: pol, range, domain, guard: false, forward: open_forward(&json, dir, &path)?, refine: false, speed_max, duration };
     // Dry runs catch graphs whose real shapes disagree with model.json, and, at two batch
     // sizes, graphs whose batch dimension is fixed (the planner asks for `generator_tries`
     // states at once, the evaluation for hundreds): such a graph is refused here, not at the
@@ -471,9 +476,10 @@ fn open_forward(json: &serde_json::Value, dir: &Path, path: &Path) -> Result<Opt
         }
     }
     let weights = match json.get("distance_weights").and_then(|w| w.as_array()) {
-        Some(w) if w.len() == 3 && w.iter().all(|v| v.as_f64().is_some_and(|v| v.is_finite() && v >= 0.0)) => [0, 1, 2].map(|j| w[j].as_f64().unwrap_or(0.0)),
-        Some(_) => return Err(invalid(path, "distance_weights must be three finite weights >= 0")),
-        None => [1.0, 1.0, 0.1],
+        Some(w) if w.len() == 3 && w.iter().all(|v| v.as_f64().is_some_and(|v| v.is_finite() && v >= 0.0)) && w.iter().any(|v| v.as_f64().is_some_and(|v| v > 0.0)) => [0, 1, 2].map(|j| w[j].as_f64().unwrap_or(0.0)),
+        Some(_) => return Err(invalid(path, "distance_weights must be three finite weights >= 0, not all 0")),
+        // The trainer's default (train/README.md, "Distance weights").
+        None => [1.0, 1.0, 0.01],
     };
     let mut forward = ForwardModels { mu: open_session(&mu_spec)?, mu_spec, sigma2: open_session(&sigma2_spec)?, sigma2_spec, weights };
     for n in [1, 3] {
@@ -502,6 +508,12 @@ impl LearnedPolicy {
         self.refine = on;
         Ok(())
     }
+
+    /// Hands objects outside the model's training range to the simple policy (on), or lets the
+    /// network answer for any object (off, the default: the paper's policy).
+    pub fn set_guard(&mut self, on: bool) {
+        self.guard = on;
+    }
 }
 
 impl LearnedGenerator {
@@ -515,6 +527,12 @@ impl LearnedGenerator {
         }
         self.selection = selection;
         Ok(())
+    }
+
+    /// Hands objects outside the model's training range to the simple generator (on), or lets
+    /// the GAN answer for any object (off, the default: the paper's generator).
+    pub fn set_guard(&mut self, on: bool) {
+        self.guard = on;
     }
 }
 
@@ -555,14 +573,16 @@ impl Generator for LearnedGenerator {
         self.sample_many(query, 1, rng)[0]
     }
     fn sample_many(&mut self, query: &ObjectQuery, n: usize, rng: &mut dyn RngCore) -> Vec<Pose2> {
-        if self.domain.is_some_and(|d| !d.contains(query.properties)) {
+        if self.guard && self.domain.is_some_and(|d| !d.contains(query.properties)) {
             return self.fallback.sample_many(query, n, rng);
         }
         let cond = condition(query, self.range);
         let n = n.max(1);
+        // The planner asks for `generator_tries` (5) and gets the best of `proposals` (16); a
+        // larger ask (the evaluation's figure draws 300) keeps the same ratio, about 1 in 3.
         let drawn = match self.selection {
-            Some(sel) if sel.proposals > n => sel.proposals,
-            _ => n,
+            Some(sel) => sel.proposals.max(3 * n),
+            None => n,
         };
         // The dry runs at load time checked every graph at two batch sizes (so their batch
         // dimensions are dynamic); a failure here is not input-driven.
@@ -602,29 +622,46 @@ impl LearnedPolicy {
 
 impl Policy for LearnedPolicy {
     fn action(&mut self, robot: &Pose2, q: &ObjectQuery, limits: &ActionLimits) -> Command {
-        if self.domain.is_some_and(|d| !d.contains(q.properties)) {
+        if self.guard && self.domain.is_some_and(|d| !d.contains(q.properties)) {
             return SimplePolicy.action(robot, q, limits);
         }
         let r = q.object.relative(robot);
         let c = condition(q, self.range);
         let obs = [r.x as f32, r.y as f32, r.yaw.cos() as f32, r.yaw.sin() as f32, c[0], c[1], c[2], c[3], c[4], c[5], c[6]];
-        let mut out = match self.run(&[obs]) {
+        let out = match self.run(&[obs]) {
             Ok(o) => o[0],
             Err(e) => panic!("policy {} failed at run time: {e}", self.spec.file.display()),
         };
+        // The command the robot runs for an object-frame action, inside the call's limits.
+        let command = |u: &[f64; 4]| {
+            let v = q.object.rotate_out([u[0], u[1]]);
+            Command { ctrl: limits.clamp_velocity([v[0], v[1], u[2]]), duration: limits.clamp_duration(u[3]) }
+        };
         if let (true, Some(forward)) = (self.refine, self.forward.as_mut()) {
-            let candidates = refinement_candidates(out, [r.x, r.y], [c[0] as f64, c[1] as f64], self.speed_max, self.duration);
-            let x: Vec<f32> = candidates.iter().flat_map(|u| obs[..4].iter().copied().chain(c[3..].iter().copied()).chain(u.iter().map(|&v| v as f32))).collect();
-            match forward.expected_distance(x, [c[0], c[1], c[2]]) {
+            // Each candidate is scored as it will run: where the limits cut it, the cut action.
+            let candidates: Vec<([f64; 4], Command)> = refinement_candidates(out, [r.x, r.y], [c[0] as f64, c[1] as f64], self.speed_max, self.duration)
+                .into_iter()
+                .map(|u| {
+                    let cmd = command(&u);
+                    let v = q.object.rotate_out([u[0], u[1]]);
+                    if cmd.ctrl == [v[0], v[1], u[2]] && cmd.duration == u[3] {
+                        (u, cmd)
+                    } else {
+                        let l = q.object.rotate_into([cmd.ctrl[0], cmd.ctrl[1]]);
+                        ([l[0], l[1], cmd.ctrl[2], cmd.duration], cmd)
+                    }
+                })
+                .collect();
+            let x: Vec<f32> = candidates.iter().flat_map(|(u, _)| obs[..4].iter().copied().chain(c[3..].iter().copied()).chain(u.iter().map(|&v| v as f32))).collect();
+            return match forward.expected_distance(x, [c[0], c[1], c[2]]) {
                 Ok(loss) => {
                     let best = loss.iter().enumerate().fold(0, |b, (i, l)| if *l < loss[b] { i } else { b });
-                    out = candidates[best];
+                    candidates[best].1
                 }
                 Err(e) => panic!("policy refinement failed at run time: {e}"),
-            }
+            };
         }
-        let v = q.object.rotate_out([out[0], out[1]]);
-        Command { ctrl: limits.clamp_velocity([v[0], v[1], out[2]]), duration: limits.clamp_duration(out[3]) }
+        command(&out)
     }
     fn name(&self) -> &str {
         "learned"
