@@ -164,7 +164,7 @@ fn every_shipped_scenes_readme_plan_replays_exactly() {
     // The README's main job on each shipped problem: `nudge plan SCENE` with its defaults
     // (bounded here by a step limit), then a replay as any MuJoCo client would do it.
     let dir = TempDir::new("planner-shipped");
-    for scene in ["push_one", "slalom", "slalom_slippery", "slalom_disk", "two_boxes_wall", "movable_wall"] {
+    for scene in ["push_one", "slalom", "slalom_slippery", "slalom_disk", "two_boxes_wall", "movable_wall", "slalom_cylinder", "slalom_light"] {
         let out = dir.join(format!("{scene}.json"));
         let o = Command::new(bin()).args(["plan", &format!("scenes/{scene}.xml"), "--quiet", "--step-limit", "3000000", "--out"]).arg(&out).output().unwrap();
         assert!(matches!(o.status.code(), Some(0 | 1)), "{scene}: {}", String::from_utf8_lossy(&o.stderr));
