@@ -608,15 +608,9 @@ impl Generator for LearnedGenerator {
 
 impl LearnedPolicy {
     fn run(&mut self, obs: &[[f32; 11]]) -> Result<Vec<[f64; 4]>, String> {
-        let n = obs.len();
         let flat: Vec<f32> = obs.iter().flat_map(|o| o.iter().copied()).collect();
-        let t = Tensor::from_array(([n, 11usize], flat)).map_err(|e| e.to_string())?;
-        let out = self.session.run(ort::inputs!["obs" => t]).map_err(|e| e.to_string())?;
-        let (shape, data) = out.get(self.spec.output.0.as_str()).ok_or_else(|| format!("the graph has no output named '{}' (model.json names it)", self.spec.output.0))?.try_extract_tensor::<f32>().map_err(|e| e.to_string())?;
-        if shape.len() != 2 || shape[0] as usize != n || shape[1] != 4 {
-            return Err(format!("output shape {shape:?}, expected [{n}, 4]"));
-        }
-        Ok(data.chunks(4).map(|r| [r[0] as f64, r[1] as f64, r[2] as f64, r[3] as f64]).collect())
+        let out = run_single(&mut self.session, &self.spec, flat, 11, 4)?;
+        Ok(out.chunks(4).map(|r| [r[0] as f64, r[1] as f64, r[2] as f64, r[3] as f64]).collect())
     }
 }
 
