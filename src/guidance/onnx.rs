@@ -626,21 +626,21 @@ impl Policy for LearnedPolicy {
             Ok(o) => o[0],
             Err(e) => panic!("policy {} failed at run time: {e}", self.spec.file.display()),
         };
-        // The command the robot runs for an object-frame action, inside the call's limits.
+        // The command the robot runs for an object-frame action, inside the call's limits, and
+        // whether the limits left it as it was.
         let command = |u: &[f64; 4]| {
             let v = q.object.rotate_out([u[0], u[1]]);
-            Command { ctrl: limits.clamp_velocity([v[0], v[1], u[2]]), duration: limits.clamp_duration(u[3]) }
+            let world = [v[0], v[1], u[2]];
+            let cmd = Command { ctrl: limits.clamp_velocity(world), duration: limits.clamp_duration(u[3]) };
+            (cmd, cmd.ctrl == world && cmd.duration == u[3])
         };
         if let (true, Some(forward)) = (self.refine, self.forward.as_mut()) {
             // Each candidate is scored as it will run: where the limits cut it, the cut action.
             let candidates: Vec<([f64; 4], Command)> = refinement_candidates(out, [r.x, r.y], [c[0] as f64, c[1] as f64], self.speed_max, self.duration)
                 .into_iter()
-                .map(|u| {
-                    let cmd = command(&u);
-                    let v = q.object.rotate_out([u[0], u[1]]);
-                    if cmd.ctrl == [v[0], v[1], u[2]] && cmd.duration == u[3] {
-                        (u, cmd)
-                    } else {
+                .map(|u| match command(&u) {
+                    (cmd, true) => (u, cmd),
+                    (cmd, false) => {
                         let l = q.object.rotate_into([cmd.ctrl[0], cmd.ctrl[1]]);
                         ([l[0], l[1], cmd.ctrl[2], cmd.duration], cmd)
                     }
@@ -655,7 +655,7 @@ impl Policy for LearnedPolicy {
                 Err(e) => panic!("policy refinement failed at run time: {e}"),
             };
         }
-        command(&out)
+        command(&out).0
     }
     fn name(&self) -> &str {
         "learned"
@@ -699,6 +699,22 @@ mod tests {
         // One seed, one choice.
         let a = select_low_loss(&loss, 0.1, 3, &mut rand_chacha::ChaCha8Rng::seed_from_u64(9));
         assert_eq!(a, select_low_loss(&loss, 0.1, 3, &mut rand_chacha::ChaCha8Rng::seed_from_u64(9)));
+    }
+
+    #[test]
+    fn refinement_candidates_start_with_the_policys_action_and_stay_in_the_trained_range() {
+        let u = [0.3, 0.0, 0.2, 0.6];
+        let c = refinement_candidates(u, [-0.09, 0.0], [0.2, 0.0], 0.6, [0.05, 0.6]);
+        assert_eq!(c.len(), 49);
+        assert_eq!(c[0], u, "the policy's own action comes first, so it wins ties");
+        for v in &c[1..] {
+            assert!(v[0].hypot(v[1]) <= 0.6 + 1e-12 && (0.05..=0.6 + 1e-12).contains(&v[3]), "{v:?}");
+            assert_eq!(v[2], u[2], "the turning rate is the policy's");
+        }
+        assert!(c.iter().any(|v| (v[0] - 0.6).abs() < 1e-12 && v[1].abs() < 1e-12), "a full-speed push along the policy's direction is among them");
+        // A policy that does not move aims along the line to the goal.
+        let still = refinement_candidates([0.0, 0.0, 0.0, 0.3], [0.0, -0.1], [0.0, 0.2], 0.6, [0.05, 0.6]);
+        assert!(still[1][0].abs() < 1e-12 && still[1][1] > 0.0, "{:?}", still[1]);
     }
 
     #[test]
