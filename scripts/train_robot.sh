@@ -2,7 +2,7 @@
 # Retrains a robot's learned guidance end to end, in one command:
 #   scripts/train_robot.sh gripper [--samples N] [--quick]
 # 1. nudge datagen: N pushes (default 200000) of random objects by mjcf/robots/<robot>.xml
-#    -> data/<robot>.npz
+#    -> data/<robot>.npz (the claw's objects range lower in mass and friction, below)
 # 2. train/train.py (full profile, or --quick): forward models, policy, MCMC, GAN, ONNX export
 #    checked in onnxruntime -> models/<robot>/ (model.json, *.onnx, loss curves)
 set -euo pipefail
@@ -22,5 +22,11 @@ done
 scripts/setup.sh
 cargo build --release --locked --quiet
 mkdir -p data
-./target/release/nudge datagen --robot "mjcf/robots/$robot.xml" --samples "$samples" --seed 1 --out "data/$robot.npz"
+# The claw's models serve the paper authors' scenarios (scenes/paper/), whose slippery box
+# weighs 0.01 kg: its data reaches down to 8 g and a friction of 0.04.
+ranges=()
+if [[ "$robot" == claw ]]; then
+    ranges=(--mass-range 0.008,1.0 --friction-range 0.04,1.0)
+fi
+./target/release/nudge datagen --robot "mjcf/robots/$robot.xml" --samples "$samples" --seed 1 "${ranges[@]}" --out "data/$robot.npz"
 .venv/bin/python train/train.py --data "data/$robot.npz" --out "models/$robot" --seed 1 "${quick[@]}"

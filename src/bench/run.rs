@@ -20,7 +20,9 @@ pub struct BenchPlan<'a> {
     pub scenes: Vec<(String, LoadedScene)>,
     pub configurations: Vec<Configuration>,
     pub trials: u32,
-    pub params: PlannerParams,
+    /// The planner parameters per scene, in the order of `scenes`: the defaults under each
+    /// scene's own `nudge_params`, under the budget (which is the same for every scene).
+    pub params: Vec<PlannerParams>,
     pub settings: PropagationSettings,
     /// [`crate::physics::describe_physics`] of the scenes' overrides and `settings`, for the records.
     pub physics: String,
@@ -126,7 +128,8 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
     let (mut generator, mut policy) = (plan.guidance)(loaded, guidance_name)?;
     let guidance = planner::Guidance { name: guidance_name.into(), generator: generator.as_mut(), policy: policy.as_mut() };
     let mut sim = MujocoPropagator::new(loaded, plan.settings);
-    let r = planner::plan(algorithm, &mut sim, guidance, &plan.params, seed, stop, &mut Silent);
+    let params = &plan.params[job.scene];
+    let r = planner::plan(algorithm, &mut sim, guidance, params, seed, stop, &mut Silent);
     let s = &r.stats;
     Ok(TrialRecord {
         scene: scene_name.clone(),
@@ -135,9 +138,9 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
         guidance: c.guidance.clone(),
         trial: job.trial,
         seed,
-        max_iterations: plan.params.iterations,
-        time_cap_s: plan.params.time_limit_s,
-        step_cap: plan.params.step_limit,
+        max_iterations: params.iterations,
+        time_cap_s: params.time_limit_s,
+        step_cap: params.step_limit,
         solved: r.solved,
         first_solution_iteration: s.first_solution_iteration,
         first_solution_time_s: s.first_solution_time_s,
@@ -191,7 +194,7 @@ mod tests {
             scenes: vec![("push_one".into(), loaded)],
             configurations: parse_configurations("rrt").unwrap(),
             trials,
-            params: PlannerParams { iterations, time_limit_s: 0.0, step_limit, ..PlannerParams::default() },
+            params: vec![PlannerParams { iterations, time_limit_s: 0.0, step_limit, ..PlannerParams::default() }],
             settings: PropagationSettings::default(),
             physics: String::new(),
             base_seed: 1,

@@ -131,7 +131,9 @@ fn read_done(path: &Path, plan: &BenchPlan) -> Result<HashSet<(String, String, u
     let labels: Vec<String> = plan.configurations.iter().map(|c| c.label()).collect();
     let mut done = HashSet::new();
     for (line, r) in located {
-        if plan.scenes.iter().any(|(s, _)| *s == r.scene) && labels.contains(&r.configuration) {
+        let scene = plan.scenes.iter().position(|(s, _)| *s == r.scene);
+        if let (Some(scene), true) = (scene, labels.contains(&r.configuration)) {
+            let params = &plan.params[scene];
             let other = |what: String| {
                 nudge::Error::Io {
                     path: path.to_path_buf(),
@@ -141,14 +143,14 @@ fn read_done(path: &Path, plan: &BenchPlan) -> Result<HashSet<(String, String, u
                     ),
                 }
             };
-            if r.max_iterations != plan.params.iterations {
-                return Err(other(format!("--iterations {}, not --iterations {}", r.max_iterations, plan.params.iterations)));
+            if r.max_iterations != params.iterations {
+                return Err(other(format!("--iterations {}, not --iterations {}", r.max_iterations, params.iterations)));
             }
-            if r.time_cap_s != plan.params.time_limit_s {
-                return Err(other(format!("--time-cap {}, not --time-cap {}", r.time_cap_s, plan.params.time_limit_s)));
+            if r.time_cap_s != params.time_limit_s {
+                return Err(other(format!("--time-cap {}, not --time-cap {}", r.time_cap_s, params.time_limit_s)));
             }
-            if r.step_cap != plan.params.step_limit {
-                return Err(other(format!("--step-cap {}, not --step-cap {}", r.step_cap, plan.params.step_limit)));
+            if r.step_cap != params.step_limit {
+                return Err(other(format!("--step-cap {}, not --step-cap {}", r.step_cap, params.step_limit)));
             }
             if r.seed != bench_run::trial_seed(plan.base_seed, &r.scene, &r.configuration, r.trial) {
                 return Err(other(format!("another base seed than --seed {}", plan.base_seed)));
@@ -171,7 +173,8 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         return Err(usage("--trials must be at least 1"));
     }
     let budget = super::plan::Budget { iterations: Some(args.iterations), time_limit_s: Some(args.time_cap), step_limit: Some(args.step_cap) };
-    let params = super::plan::planner_params(None, &[], budget)?;
+    // Checked before any scene is read, so that a bad budget flag is named as such.
+    super::plan::planner_params(None, None, &[], budget)?;
     let overrides = args.physics.overrides()?;
     let settings = args.physics.settings()?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?.unwrap_or((0, 1));
@@ -179,6 +182,7 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         return Err(usage(format!("--records {}: the records file must be JSON lines (.jsonl)", args.records.display())));
     }
     let mut scenes = Vec::new();
+    let mut params = Vec::new();
     for path in &args.scenes {
         let loaded = nudge::open_scene(path, &overrides)?;
         if loaded.scene.targets().next().is_none() {
@@ -188,6 +192,7 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         if scenes.iter().any(|(n, _)| n == &name) {
             return Err(usage(format!("{}: two scenes named '{name}'", path.display())));
         }
+        params.push(super::plan::planner_params(Some((path, &loaded.scene.planner_defaults)), None, &[], budget)?);
         scenes.push((name, loaded));
     }
     let inputs: Vec<(&std::path::Path, &'static str)> = args.scenes.iter().map(|s| (s.as_path(), "scene")).collect();

@@ -25,6 +25,12 @@ pub struct DatagenArgs {
     /// Samples per object (one compiled model each).
     #[arg(long, default_value_t = 50)]
     pub chunk: usize,
+    /// Object masses, LO,HI kg, drawn log-uniformly (default 0.05,1).
+    #[arg(long, value_name = "LO,HI")]
+    pub mass_range: Option<String>,
+    /// Object floor frictions, LO,HI, drawn log-uniformly (default 0.05,1).
+    #[arg(long, value_name = "LO,HI")]
+    pub friction_range: Option<String>,
     /// Output file (.npz).
     #[arg(long)]
     pub out: PathBuf,
@@ -45,7 +51,14 @@ pub fn run(args: DatagenArgs) -> Result<Outcome, nudge::Error> {
     }
     nudge::files::check_output(&args.out, &inputs)?;
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
-    let settings = DatagenSettings { robot: args.robot.clone(), actuators: args.actuators.clone(), samples: args.samples, seed: args.seed, threads, chunk: args.chunk, ranges: Ranges::default() };
+    let mut ranges = Ranges::default();
+    if let Some(text) = &args.mass_range {
+        ranges.mass = positive_range("--mass-range", text)?;
+    }
+    if let Some(text) = &args.friction_range {
+        ranges.friction = positive_range("--friction-range", text)?;
+    }
+    let settings = DatagenSettings { robot: args.robot.clone(), actuators: args.actuators.clone(), samples: args.samples, seed: args.seed, threads, chunk: args.chunk, ranges };
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
@@ -66,4 +79,15 @@ pub fn run(args: DatagenArgs) -> Result<Outcome, nudge::Error> {
     }
     eprintln!("wrote {} ({} samples, {} valid{})", args.out.display(), report.samples, report.valid, if report.interrupted { ", interrupted: the tasks finished before Ctrl-C" } else { "" });
     Ok(if report.interrupted { Outcome::Failure("interrupted".into()) } else { Outcome::Success })
+}
+
+/// `LO,HI` with 0 < LO <= HI, both finite (log-uniform ranges).
+fn positive_range(flag: &str, text: &str) -> Result<[f64; 2], nudge::Error> {
+    let bad = || nudge::Error::Usage(format!("{flag} '{text}': expected LO,HI with 0 < LO <= HI"));
+    let (lo, hi) = text.split_once(',').ok_or_else(bad)?;
+    let (lo, hi): (f64, f64) = (lo.trim().parse().map_err(|_| bad())?, hi.trim().parse().map_err(|_| bad())?);
+    if !(lo > 0.0 && lo <= hi && hi.is_finite()) {
+        return Err(bad());
+    }
+    Ok([lo, hi])
 }

@@ -46,6 +46,10 @@ struct Report<'a> {
     objects: Vec<ObjectReport<'a>>,
     obstacles: Vec<ObstacleReport<'a>>,
     workspace: Region,
+    /// False when the scene makes any object-obstacle contact invalid.
+    object_obstacle_contact: bool,
+    /// The scene's own planner parameters (`nudge_params`), KEY=VALUE.
+    planner_defaults: &'a [String],
     start_problems: Vec<String>,
     warnings: &'a [String],
 }
@@ -76,6 +80,11 @@ pub fn start_problems(loaded: &nudge::scene::LoadedScene) -> Vec<String> {
     }
     if let Contact::Obstacle(name) = sim.robot_contact(&start, &start.robot) {
         problems.push(format!("the robot starts touching static obstacle {name}"));
+    }
+    if !scene.object_obstacle_contact {
+        for (object, obstacle) in sim.object_obstacle_contacts(&start) {
+            problems.push(format!("object '{object}' starts touching static obstacle {obstacle}, which the scene forbids (nudge_object_obstacle_contact 0)"));
+        }
     }
     problems
 }
@@ -113,6 +122,8 @@ pub fn run(args: InspectArgs) -> Result<Outcome, nudge::Error> {
             .collect(),
         obstacles: s.obstacles.iter().map(|o| ObstacleReport { name: &o.name, kind: &o.kind, pose: o.pose, size: o.size }).collect(),
         workspace: s.workspace,
+        object_obstacle_contact: s.object_obstacle_contact,
+        planner_defaults: &s.planner_defaults,
         start_problems: start_problems(&loaded),
         warnings: &s.warnings,
     };
@@ -123,6 +134,12 @@ pub fn run(args: InspectArgs) -> Result<Outcome, nudge::Error> {
     println!("scene      {}", s.path.display());
     println!("timestep   {} s    start from {}", s.timestep, s.start_source);
     println!("workspace  {}", region_text(&s.workspace));
+    if !s.object_obstacle_contact {
+        println!("contact    objects may not touch static obstacles (nudge_object_obstacle_contact 0)");
+    }
+    if !s.planner_defaults.is_empty() {
+        println!("planner    {} (the scene's nudge_params)", s.planner_defaults.join(" "));
+    }
     let l = s.robot.velocity_limits;
     println!(
         "robot      start {}    velocity limits vx [{}, {}] m/s, vy [{}, {}] m/s, vyaw [{}, {}] rad/s",

@@ -70,8 +70,12 @@ pub struct Budget {
 
 /// Reads --config and --param into validated parameters. An error names the key and where it
 /// was given: `--iterations`, `--param KEY`, or the config file and its key.
-pub fn planner_params(config: Option<&PathBuf>, params: &[String], budget: Budget) -> Result<PlannerParams, nudge::Error> {
-    let mut table: toml::Table = match config {
+///
+/// The layers, each overriding the one before: the defaults, the scene's own `nudge_params`
+/// (`scene_defaults`: the scene file and its KEY=VALUE items), the config file, `--param`, and
+/// the budget flags.
+pub fn planner_params(scene_defaults: Option<(&std::path::Path, &[String])>, config: Option<&PathBuf>, params: &[String], budget: Budget) -> Result<PlannerParams, nudge::Error> {
+    let config_table: toml::Table = match config {
         Some(path) => {
             let text = nudge::files::read_text(path, "config", nudge::files::MAX_CONFIG_BYTES)?;
             text.parse().map_err(|e: toml::de::Error| {
@@ -82,12 +86,22 @@ pub fn planner_params(config: Option<&PathBuf>, params: &[String], budget: Budge
         }
         None => toml::Table::new(),
     };
-    let mut origin: std::collections::BTreeMap<String, String> = table.keys().map(|k| (k.clone(), format!("{}: key `{k}`", config.map(|p| p.display().to_string()).unwrap_or_default()))).collect();
+    let mut table = toml::Table::new();
+    let mut origin: std::collections::BTreeMap<String, String> = std::collections::BTreeMap::new();
+    if let Some((scene, items)) = scene_defaults {
+        for p in items {
+            let (k, v) = p.split_once('=').ok_or_else(|| nudge::Error::Usage(format!("{}: text 'nudge_params': '{p}': expected KEY=VALUE", scene.display())))?;
+            table.insert(k.trim().to_string(), param_value(v));
+            origin.insert(k.trim().to_string(), format!("{}: nudge_params `{}`", scene.display(), k.trim()));
+        }
+    }
+    for (k, v) in config_table {
+        origin.insert(k.clone(), format!("{}: key `{k}`", config.map(|p| p.display().to_string()).unwrap_or_default()));
+        table.insert(k, v);
+    }
     for p in params {
         let (k, v) = p.split_once('=').ok_or_else(|| nudge::Error::Usage(format!("--param '{p}': expected KEY=VALUE")))?;
-        // A number or boolean as TOML reads it; anything else is a string (`shortcutters=steer,naive`).
-        let value: toml::Value = format!("v = {}", v.trim()).parse::<toml::Table>().ok().and_then(|mut t| t.remove("v")).unwrap_or_else(|| toml::Value::String(v.trim().to_string()));
-        table.insert(k.trim().to_string(), value);
+        table.insert(k.trim().to_string(), param_value(v));
         origin.insert(k.trim().to_string(), format!("--param {}", k.trim()));
     }
     // TOML integers are i64; a larger count is no different from i64::MAX in practice.
@@ -115,7 +129,7 @@ pub fn planner_params(config: Option<&PathBuf>, params: &[String], budget: Budge
             });
             return Err(nudge::Error::Usage(match culprit {
                 Some((k, _)) if origin.contains_key(k) => format!("{}: {}", named(k), e.message().split_whitespace().collect::<Vec<_>>().join(" ")),
-                _ => format!("{}: {}", config.map(|p| p.display().to_string()).unwrap_or_else(|| "--param".into()), e.message().split_whitespace().collect::<Vec<_>>().join(" ")),
+                _ => format!("{}: {}", config.map(|p| p.display().to_string()).unwrap_or_else(|| "the planner parameters".into()), e.message().split_whitespace().collect::<Vec<_>>().join(" ")),
             }));
         }
     };
@@ -128,6 +142,12 @@ pub fn planner_params(config: Option<&PathBuf>, params: &[String], budget: Budge
         })
     })?;
     Ok(params)
+}
+
+/// A `--param` value: a number or boolean as TOML reads it; anything else is a string
+/// (`shortcutters=steer,naive`).
+fn param_value(v: &str) -> toml::Value {
+    format!("v = {}", v.trim()).parse::<toml::Table>().ok().and_then(|mut t| t.remove("v")).unwrap_or_else(|| toml::Value::String(v.trim().to_string()))
 }
 
 struct Bar {
@@ -158,9 +178,9 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
         inputs.push((c, "config"));
     }
     nudge::files::check_output(&args.out, &inputs)?;
-    let params = planner_params(args.parameters.config.as_ref(), &args.parameters.params, budget)?;
     let loaded = nudge::open_scene(&args.scene, &overrides)?;
     let scene = loaded.scene.clone();
+    let params = planner_params(Some((&args.scene, &scene.planner_defaults)), args.parameters.config.as_ref(), &args.parameters.params, budget)?;
     if scene.targets().next().is_none() {
         return Err(nudge::Error::Usage(format!("{}: no object has a goal (add a site goal_<object>), so there is nothing to plan", args.scene.display())));
     }

@@ -54,7 +54,6 @@ impl Progress for Messages {
 }
 
 pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
-    let params = super::plan::planner_params(args.parameters.config.as_ref(), &args.parameters.params, Default::default())?;
     let input = Plan::read(&args.plan)?;
     let scene_path = args.scene.clone().unwrap_or_else(|| input.resolve_scene(&args.plan));
     let mut inputs: Vec<(&std::path::Path, &'static str)> = vec![(&args.plan, "plan"), (&scene_path, "scene")];
@@ -69,6 +68,7 @@ pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
         other => other,
     })?;
     let scene = loaded.scene.clone();
+    let params = super::plan::planner_params(Some((&scene_path, &scene.planner_defaults)), args.parameters.config.as_ref(), &args.parameters.params, Default::default())?;
     if (scene.timestep - input.timestep).abs() > 1e-15 {
         return Err(inconsistent(format!("timestep {} differs from the scene's {} (with the plan's physics_overrides)", input.timestep, scene.timestep)));
     }

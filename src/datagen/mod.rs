@@ -146,14 +146,24 @@ impl WorldParts {
     }
 }
 
+/// A robot include is either a body for `<worldbody>` (the gripper, the disk) or, when it
+/// needs assets such as meshes (the claw), a top-level include with its own `<asset>` and
+/// `<worldbody>` sections.
+pub fn is_top_level_include(robot: &Path) -> bool {
+    std::fs::read_to_string(robot).is_ok_and(|text| text.contains("<worldbody"))
+}
+
 fn world_xml(table: &Path, robot: &Path, actuators: &Path, object_geom: &str, extra: &str) -> String {
+    let include = format!(r#"<include file="{}"/>"#, robot.display());
+    let (inside, top) = if is_top_level_include(robot) { (String::new(), include) } else { (include, String::new()) };
     format!(
         r#"<mujoco model="datagen">
   <include file="{table}"/>
+  {top}
   <worldbody>
     <geom name="floor" type="plane" size="5 5 0.1" contype="1" conaffinity="1"/>
     <site name="workspace" type="box" pos="0 0 0.001" size="3 3 0.001"/>
-    <include file="{robot}"/>
+    {inside}
     <body name="object" pos="0 0 0">
       <freejoint/>
       {object_geom}
@@ -164,7 +174,6 @@ fn world_xml(table: &Path, robot: &Path, actuators: &Path, object_geom: &str, ex
 </mujoco>
 "#,
         table = table.display(),
-        robot = robot.display(),
         actuators = actuators.display()
     )
 }

@@ -44,6 +44,9 @@ pub struct RestState {
 pub enum InvalidAction {
     #[error("the robot touched static obstacle {obstacle} at step {step}")]
     RobotHitObstacle { obstacle: String, step: u32 },
+    /// Only in scenes that forbid it (`nudge_object_obstacle_contact` 0).
+    #[error("object '{object}' touched static obstacle {obstacle} at step {step} (the scene forbids object-obstacle contact)")]
+    ObjectHitObstacle { object: String, obstacle: String, step: u32 },
     #[error("{body} left the workspace at step {step}")]
     LeftWorkspace { body: String, step: u32 },
     #[error("the scene did not come to rest within t_max ({settle_limit} settle steps)")]

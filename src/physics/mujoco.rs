@@ -181,6 +181,17 @@ impl MujocoPropagator {
                 let g = if ra == GeomRole::Obstacle { a } else { b };
                 return Some(InvalidAction::RobotHitObstacle { obstacle: self.obstacle_label(g), step });
             }
+            if !self.scene.object_obstacle_contact {
+                let object = match (ra, rb) {
+                    (GeomRole::Object(i), GeomRole::Obstacle) => Some((i, b)),
+                    (GeomRole::Obstacle, GeomRole::Object(i)) => Some((i, a)),
+                    _ => None,
+                };
+                if let Some((i, g)) = object {
+                    let object = self.scene.objects[i as usize].name.clone();
+                    return Some(InvalidAction::ObjectHitObstacle { object, obstacle: self.obstacle_label(g), step });
+                }
+            }
         }
         // SAFETY: nbody * 3 entries.
         let xpos = unsafe { std::slice::from_raw_parts(d.xpos, 3 * self.data.model().ffi().nbody as usize) };
@@ -191,6 +202,33 @@ impl MujocoPropagator {
             }
         }
         None
+    }
+
+    /// The (object, obstacle) pairs in contact at `state` (a static query: restore, `mj_forward`).
+    pub fn object_obstacle_contacts(&mut self, state: &RestState) -> Vec<(String, String)> {
+        self.restore(state);
+        let (m, d) = self.raw();
+        // SAFETY: valid model/data pair.
+        unsafe { ffi::mj_forward(m, d) };
+        let d = self.data.ffi();
+        // SAFETY: ncon valid contacts.
+        let contacts = unsafe { std::slice::from_raw_parts(d.contact, d.ncon as usize) };
+        let mut pairs = Vec::new();
+        for c in contacts.iter().filter(|c| c.exclude == 0) {
+            let (a, b) = (c.geom[0] as usize, c.geom[1] as usize);
+            let pair = match (self.roles[a], self.roles[b]) {
+                (GeomRole::Object(i), GeomRole::Obstacle) => Some((i, b)),
+                (GeomRole::Obstacle, GeomRole::Object(i)) => Some((i, a)),
+                _ => None,
+            };
+            if let Some((i, g)) = pair {
+                let entry = (self.scene.objects[i as usize].name.clone(), self.obstacle_label(g));
+                if !pairs.contains(&entry) {
+                    pairs.push(entry);
+                }
+            }
+        }
+        pairs
     }
 
     fn obstacle_label(&self, geom: usize) -> String {

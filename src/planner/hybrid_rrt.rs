@@ -12,6 +12,8 @@ use crate::guidance::Command;
 use crate::plan::ActionKind;
 use rand::Rng;
 
+/// One extension; each control sample is a primitive with probability `primitive_probability`
+/// (1 - `action_noise`), else a uniformly random control.
 pub fn iteration(search: &mut Search, primitive_probability: f64) {
     let robot_sample = search.uniform_robot_pose();
     let objects_sample = search.sample_arrangement();
@@ -52,7 +54,7 @@ fn primitive(search: &mut Search, start: &crate::physics::RestState, desired: &[
     let robot_goal = search.generate(start, t, &desired[t]);
     // Queried before the approach is simulated: the object is assumed where it is now.
     let mut push = search.policy(&robot_goal, &start.objects[t], t, &desired[t]);
-    let noise = search.params.action_noise;
+    let noise = search.params.primitive_noise;
     if noise > 0.0 {
         let v = search.limits.velocity;
         for k in 0..3 {

@@ -89,7 +89,7 @@ pub(crate) fn search_loop(algorithm: Algorithm, search: &mut Search, progress: &
     while !search.should_stop(j) {
         match algorithm {
             Algorithm::SliceRrt => slice_rrt::iteration(search),
-            Algorithm::HybridRrt => hybrid_rrt::iteration(search, search.params.primitive_probability),
+            Algorithm::HybridRrt => hybrid_rrt::iteration(search, 1.0 - search.params.action_noise),
             Algorithm::Rrt => rrt::iteration(search),
         }
         search.found_at(j);

@@ -65,10 +65,12 @@ pub struct PlannerParams {
     pub generator_tries: u32,
     /// Control samples per extension for hybrid-rrt and rrt (best of k).
     pub control_samples: u32,
-    /// hybrid-rrt: probability that a control sample is an object-centric primitive.
-    pub primitive_probability: f64,
-    /// hybrid-rrt: Gaussian noise on primitive actions, as a fraction of each control's half-range.
+    /// hybrid-rrt: probability that a control sample is a uniformly random control instead of
+    /// an object-centric primitive (the authors' `action_noise`).
     pub action_noise: f64,
+    /// hybrid-rrt: Gaussian noise on primitive actions, as a fraction of each control's
+    /// half-range (0 = none, as in the authors' code; nudge's first HybridActionRRT used 0.5).
+    pub primitive_noise: f64,
     /// Weight of yaw (m per rad) in robot distances d_Cr.
     pub robot_yaw_weight: f64,
     /// Weight of yaw (m per rad) in object distances (slice distance d_s).
@@ -115,8 +117,8 @@ impl Default for PlannerParams {
             max_steer_actions: 6,
             generator_tries: 5,
             control_samples: 8,
-            primitive_probability: 0.5,
             action_noise: 0.5,
+            primitive_noise: 0.0,
             robot_yaw_weight: 0.1,
             object_yaw_weight: 0.02,
             robot_weight: 0.3,
@@ -147,7 +149,7 @@ impl PlannerParams {
         prob("target_bias", self.target_bias)?;
         prob("robot_bias", self.robot_bias)?;
         prob("p_rand", self.p_rand)?;
-        prob("primitive_probability", self.primitive_probability)?;
+        prob("action_noise", self.action_noise)?;
         if self.robot_bias + self.target_bias > 1.0 {
             return Err("robot_bias + target_bias must be at most 1".into());
         }
@@ -170,7 +172,7 @@ impl PlannerParams {
             return Err("control_samples must be in 1..=1000".into());
         }
         for (name, x) in [
-            ("action_noise", self.action_noise),
+            ("primitive_noise", self.primitive_noise),
             ("robot_yaw_weight", self.robot_yaw_weight),
             ("object_yaw_weight", self.object_yaw_weight),
             ("robot_weight", self.robot_weight),

@@ -141,6 +141,28 @@ impl<'a> ModelView<'a> {
     pub fn npair(&self) -> usize {
         self.m.npair as usize
     }
+    pub fn nnumeric(&self) -> usize {
+        self.m.nnumeric as usize
+    }
+    pub fn ntext(&self) -> usize {
+        self.m.ntext as usize
+    }
+    /// The values of `<custom><numeric>` element `i`.
+    pub fn numeric_data(&self, i: usize) -> &'a [f64] {
+        assert!(i < self.nnumeric());
+        // SAFETY: numeric i holds numeric_size[i] values from numeric_adr[i] in numeric_data.
+        unsafe {
+            let adr = *self.m.numeric_adr.add(i) as usize;
+            let size = *self.m.numeric_size.add(i) as usize;
+            std::slice::from_raw_parts(self.m.numeric_data.add(adr), size)
+        }
+    }
+    /// The string of `<custom><text>` element `i`.
+    pub fn text_data(&self, i: usize) -> String {
+        assert!(i < self.ntext());
+        // SAFETY: text i is a NUL-terminated string from text_adr[i] in text_data.
+        unsafe { CStr::from_ptr(self.m.text_data.add(*self.m.text_adr.add(i) as usize)).to_string_lossy().into_owned() }
+    }
     array!(body_parent, body_parentid, i32, nbody, 1);
     array!(body_root, body_rootid, i32, nbody, 1);
     array!(body_jntnum, body_jntnum, i32, nbody, 1);
@@ -221,6 +243,12 @@ impl<'a> ModelView<'a> {
     }
     pub fn key_name(&self, i: usize) -> String {
         self.name_at(self.m.name_keyadr, i)
+    }
+    pub fn numeric_name(&self, i: usize) -> String {
+        self.name_at(self.m.name_numericadr, i)
+    }
+    pub fn text_name(&self, i: usize) -> String {
+        self.name_at(self.m.name_textadr, i)
     }
 
     /// A readable label for a geom: its name, or `geom #i` when it has none.

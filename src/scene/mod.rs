@@ -176,6 +176,14 @@ pub struct Scene {
     /// Plane geoms (the floor).
     pub floors: Vec<usize>,
     pub workspace: Region,
+    /// Whether movable objects may touch static obstacles (`<custom><numeric
+    /// name="nudge_object_obstacle_contact">`, default 1 = allowed). When false, an action during
+    /// which any object touches a static obstacle is invalid, as in the paper authors' scenarios.
+    pub object_obstacle_contact: bool,
+    /// The scene's own planner parameters (`<custom><text name="nudge_params">`), as
+    /// `KEY=VALUE` items in the `--param` syntax. They replace the defaults and give way to a
+    /// config file and to `--param` flags.
+    pub planner_defaults: Vec<String>,
     /// Where the start came from: `keyframe 'start'` or `qpos0`.
     pub start_source: String,
     pub start_qpos: Vec<f64>,
@@ -231,6 +239,11 @@ pub fn load(path: &Path) -> Result<LoadedScene, SceneError> {
     let scene = read_scene(path, &model)?;
     Ok(LoadedScene { model: Arc::new(model), scene: Arc::new(scene) })
 }
+
+/// The `<custom><numeric>` that forbids object-obstacle contact (guide part 1).
+pub const OBJECT_OBSTACLE_CONTACT: &str = "nudge_object_obstacle_contact";
+/// The `<custom><text>` holding the scene's planner parameters.
+pub const PLANNER_PARAMS: &str = "nudge_params";
 
 /// The finest simulation timestep accepted (s): at 1e-5 s one 0.6 s push already takes 60,000
 /// steps.
@@ -457,6 +470,33 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
         .map(|o| format!("static obstacle {}: the robot cannot collide with it (no contype/conaffinity bit in common with the robot's geoms), so the robot passes through it while objects stop at it", v.geom_label(o.geom)))
         .collect();
 
+    // --- nudge settings in <custom> ---
+    let mut object_obstacle_contact = true;
+    for i in 0..v.nnumeric() {
+        let name = v.numeric_name(i);
+        if name == OBJECT_OBSTACLE_CONTACT {
+            object_obstacle_contact = match v.numeric_data(i) {
+                [x] if *x == 0.0 => false,
+                [x] if *x == 1.0 => true,
+                other => return Err(err(format!("numeric '{name}'"), &format!("data must be one value, 0 (objects may not touch static obstacles) or 1 (they may), got {other:?}"))),
+            };
+        } else if name.starts_with("nudge_") {
+            return Err(err(format!("numeric '{name}'"), &format!("is not a nudge setting (the numeric nudge setting is {OBJECT_OBSTACLE_CONTACT}; a typo would be silently ignored)")));
+        }
+    }
+    let mut planner_defaults = Vec::new();
+    for i in 0..v.ntext() {
+        let name = v.text_name(i);
+        if name == PLANNER_PARAMS {
+            planner_defaults = v.text_data(i).split_whitespace().map(str::to_string).collect();
+            if let Some(bad) = planner_defaults.iter().find(|p| !p.contains('=') || p.starts_with('=')) {
+                return Err(err(format!("text '{name}'"), &format!("data must be KEY=VALUE items separated by spaces, got '{bad}'")));
+            }
+        } else if name.starts_with("nudge_") {
+            return Err(err(format!("text '{name}'"), &format!("is not a nudge setting (the text nudge setting is {PLANNER_PARAMS}; a typo would be silently ignored)")));
+        }
+    }
+
     // --- start ---
     let (start_source, start_qpos) = match (0..v.nkey()).find(|&k| v.key_name(k) == "start") {
         Some(k) => {
@@ -501,6 +541,8 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
         warnings,
         floors,
         workspace,
+        object_obstacle_contact,
+        planner_defaults,
         start_source,
         start_qpos,
         start_robot,
