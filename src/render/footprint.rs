@@ -5,8 +5,8 @@
 //!
 //! Spheres and upright cylinders and capsules are circles; boxes are their rotated rectangles
 //! (the hull of all eight corners, so a tilted box is right too); lying capsules are stadiums and
-//! lying cylinders rectangles; ellipsoids are sampled; meshes and other types fall back to the
-//! hull of their bounding box.
+//! lying cylinders rectangles; ellipsoids are sampled; meshes are the hull of their vertices;
+//! other types fall back to the hull of their bounding box.
 
 use crate::geometry::Pose2;
 use crate::scene::mjcf::ModelView;
@@ -19,6 +19,7 @@ const ELLIPSOID: i32 = ffi::mjtGeom::mjGEOM_ELLIPSOID as i32;
 const CYLINDER: i32 = ffi::mjtGeom::mjGEOM_CYLINDER as i32;
 const BOX: i32 = ffi::mjtGeom::mjGEOM_BOX as i32;
 const PLANE: i32 = ffi::mjtGeom::mjGEOM_PLANE as i32;
+const MESH: i32 = ffi::mjtGeom::mjGEOM_MESH as i32;
 
 /// Points sampled on a circle when a round shape becomes part of a polygon.
 const ARC_SAMPLES: usize = 48;
@@ -166,8 +167,9 @@ pub fn geom_footprint(v: &ModelView, g: usize, frame_body: usize) -> Option<Foot
             }
             Footprint::Polygon(convex_hull(pts))
         }
+        MESH if v.geom_dataid(g)[0] >= 0 => Footprint::Polygon(convex_hull(v.mesh_vertices(v.geom_dataid(g)[0] as usize).into_iter().map(proj).collect())),
         _ => {
-            // Meshes, height fields, SDFs: the geom's bounding box in its own frame.
+            // Height fields, SDFs: the geom's bounding box in its own frame.
             let a = v.geom_aabb(g);
             Footprint::Polygon(convex_hull(box_corners([a[0], a[1], a[2]], [a[3], a[4], a[5]]).into_iter().map(proj).collect()))
         }

@@ -157,6 +157,43 @@ impl<'a> ModelView<'a> {
             std::slice::from_raw_parts(self.m.numeric_data.add(adr), size)
         }
     }
+    /// The vertices of mesh `i` in the mesh's own frame (MuJoCo re-centres a mesh at its
+    /// centroid and aligns it with its principal axes; `geom_pos`/`geom_quat` put it back).
+    pub fn mesh_vertices(&self, i: usize) -> Vec<[f64; 3]> {
+        assert!(i < self.m.nmesh as usize);
+        // SAFETY: mesh i owns mesh_vertnum[i] vertices (3 floats each) from mesh_vertadr[i].
+        unsafe {
+            let adr = *self.m.mesh_vertadr.add(i) as usize;
+            let n = *self.m.mesh_vertnum.add(i) as usize;
+            let v = std::slice::from_raw_parts(self.m.mesh_vert.add(3 * adr), 3 * n);
+            v.chunks_exact(3).map(|c| [c[0] as f64, c[1] as f64, c[2] as f64]).collect()
+        }
+    }
+
+    /// Points whose convex hull is geom `g`'s shape or its bounding box, in the frame of the
+    /// body that carries it (full 3-D rotation: a mesh's principal-axes frame may swap axes).
+    pub fn geom_hull_points(&self, g: usize) -> Vec<[f64; 3]> {
+        let local: Vec<[f64; 3]> = if self.geom_type(g)[0] == ffi::mjtGeom::mjGEOM_MESH as i32 && self.geom_dataid(g)[0] >= 0 {
+            self.mesh_vertices(self.geom_dataid(g)[0] as usize)
+        } else {
+            let a = self.geom_aabb(g);
+            let mut corners = Vec::with_capacity(8);
+            for sx in [-1.0, 1.0] {
+                for sy in [-1.0, 1.0] {
+                    for sz in [-1.0, 1.0] {
+                        corners.push([a[0] + sx * a[3], a[1] + sy * a[4], a[2] + sz * a[5]]);
+                    }
+                }
+            }
+            corners
+        };
+        let (p, q) = (self.geom_pos(g), self.geom_quat(g));
+        local.iter().map(|v| {
+            let r = rotate(q, *v);
+            [p[0] + r[0], p[1] + r[1], p[2] + r[2]]
+        }).collect()
+    }
+
     /// The string of `<custom><text>` element `i`.
     pub fn text_data(&self, i: usize) -> String {
         assert!(i < self.ntext());
@@ -186,6 +223,7 @@ impl<'a> ModelView<'a> {
     array!(geom_quat, geom_quat, f64, ngeom, 4);
     array!(geom_aabb, geom_aabb, f64, ngeom, 6);
     array!(geom_friction, geom_friction, f64, ngeom, 3);
+    array!(geom_dataid, geom_dataid, i32, ngeom, 1);
     array!(site_type, site_type, i32, nsite, 1);
     array!(site_body, site_bodyid, i32, nsite, 1);
     array!(site_size, site_size, f64, nsite, 3);
@@ -260,4 +298,12 @@ impl<'a> ModelView<'a> {
             format!("geom '{n}'")
         }
     }
+}
+
+/// Rotates `v` by the unit quaternion `q` (w, x, y, z).
+pub fn rotate(q: &[f64], v: [f64; 3]) -> [f64; 3] {
+    let (w, x, y, z) = (q[0], q[1], q[2], q[3]);
+    // v + 2w (u x v) + 2 u x (u x v), u = (x, y, z)
+    let t = [2.0 * (y * v[2] - z * v[1]), 2.0 * (z * v[0] - x * v[2]), 2.0 * (x * v[1] - y * v[0])];
+    [v[0] + w * t[0] + (y * t[2] - z * t[1]), v[1] + w * t[1] + (z * t[0] - x * t[2]), v[2] + w * t[2] + (x * t[1] - y * t[0])]
 }

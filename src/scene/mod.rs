@@ -597,22 +597,17 @@ fn bounding_box(v: &ModelView, geoms: &[usize], body: usize) -> ([f64; 2], [f64;
         // Child bodies without joints are welded; their geoms' frames relative to `body` need
         // the chain of body poses. Only geoms of `body` itself and welded children one level
         // down are common; compose the chain generally.
-        let mut pose = local_geom_pose(v, g);
+        let mut frame = Pose2::new(0.0, 0.0, 0.0);
         let mut b = v.geom_body(g)[0] as usize;
         while b != body && b != 0 {
             let bp = v.body_pos(b);
-            let frame = Pose2::new(bp[0], bp[1], yaw_of_quat(v.body_quat(b)));
-            pose = frame.compose(&pose);
+            frame = Pose2::new(bp[0], bp[1], yaw_of_quat(v.body_quat(b))).compose(&frame);
             b = v.body_parent(b)[0] as usize;
         }
-        let aabb = v.geom_aabb(g);
-        let (c, h) = ([aabb[0], aabb[1]], [aabb[3], aabb[4]]);
-        for sx in [-1.0, 1.0] {
-            for sy in [-1.0, 1.0] {
-                let p = pose.compose(&Pose2::new(c[0] + sx * h[0], c[1] + sy * h[1], 0.0));
-                lo = [lo[0].min(p.x), lo[1].min(p.y)];
-                hi = [hi[0].max(p.x), hi[1].max(p.y)];
-            }
+        for q in v.geom_hull_points(g) {
+            let p = frame.compose(&Pose2::new(q[0], q[1], 0.0));
+            lo = [lo[0].min(p.x), lo[1].min(p.y)];
+            hi = [hi[0].max(p.x), hi[1].max(p.y)];
         }
     }
     ([(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0], [(hi[0] - lo[0]) / 2.0, (hi[1] - lo[1]) / 2.0])
