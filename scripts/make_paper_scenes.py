@@ -152,18 +152,21 @@ def scene_xml(name, s):
         total, gx, gy = body_centroid(polys)
         colour = COLOURS[k % len(COLOURS)]
         geoms = []
+        given = 0.0
         for i, poly in enumerate(polys):
             a, _, _ = area_centroid(poly)
-            m = mass * a / total
+            # by area; the last piece takes what rounding left, so the pieces add up exactly
+            m = round(mass * a / total, 6) if i + 1 < len(polys) else round(mass - given, 9)
+            given += m
             local = [(x - gx, y - gy) for x, y in poly]
             if is_axis_rectangle(poly):
                 xs = [x for x, _ in local]
                 ys = [y for _, y in local]
-                geoms.append(f'      <geom name="{oname}_{i}" class="object" type="box" pos="{num((min(xs) + max(xs)) / 2)} {num((min(ys) + max(ys)) / 2)} 0" size="{num((max(xs) - min(xs)) / 2)} {num((max(ys) - min(ys)) / 2)} {num(OBJECT_HALF_HEIGHT)}" mass="{num(m)}" friction="{num(mu)} 0.005 0.0001" rgba="{colour}"/>')
+                geoms.append(f'      <geom name="{oname}_{i}" class="object" type="box" pos="{num((min(xs) + max(xs)) / 2)} {num((min(ys) + max(ys)) / 2)} 0" size="{num((max(xs) - min(xs)) / 2)} {num((max(ys) - min(ys)) / 2)} {num(OBJECT_HALF_HEIGHT)}" mass="{m:.9g}" friction="{num(mu)} 0.005 0.0001" rgba="{colour}"/>')
             else:
                 vertex = " ".join(f"{num(x)} {num(y)} {num(z)}" for z in (-OBJECT_HALF_HEIGHT, OBJECT_HALF_HEIGHT) for x, y in local)
                 assets.append(f'    <mesh name="{oname}_{i}" vertex="{vertex}"/>')
-                geoms.append(f'      <geom name="{oname}_{i}" class="object" type="mesh" mesh="{oname}_{i}" mass="{num(m)}" friction="{num(mu)} 0.005 0.0001" rgba="{colour}"/>')
+                geoms.append(f'      <geom name="{oname}_{i}" class="object" type="mesh" mesh="{oname}_{i}" mass="{m:.9g}" friction="{num(mu)} 0.005 0.0001" rgba="{colour}"/>')
         bodies.append(f'    <!-- {oname}: objects/{ofile}, {num(mass)} kg, ground friction {num(mu)}; frame at its area centroid -->\n'
                       f'    <body name="{oname}" pos="{num(ox)} {num(oy)} {num(OBJECT_HALF_HEIGHT)}">\n      <freejoint name="{oname}_free"/>\n' + "\n".join(geoms) + "\n    </body>")
         keyq.append(f"{num(ox)} {num(oy)} {num(OBJECT_HALF_HEIGHT)} {quat_z(oyaw)}")

@@ -1,7 +1,7 @@
 <!-- nudge robot: the paper authors' rigid-fingers claw (planner_tests, data/box2d/robots/
      rigid_fingers_robot.yaml): a 0.2 m palm bar with a wedge behind it and two angled fingers,
      0.32 m wide and 0.23 m deep; finger gap 0.12 m at the palm, 0.24 m mid-finger, 0.18 m at the
-     tips; 0.8 kg, spread over its six convex pieces by area.
+     tips; 0.8 kg, spread over its six convex pieces by area (to 0.01 g, the palm takes the rest).
      The authors' polygons, mapped into nudge's robot frame: their +y (the way the claw opens)
      is nudge's +x, their +x is nudge's -y, and the origin is the pieces' area centroid (their
      use_center_of_mass), (0.1000, 0.05073) in their frame. So a claw at the authors' yaw θ
@@ -27,7 +27,7 @@
       <joint name="robot_x" type="slide" axis="1 0 0" damping="0.5"/>
       <joint name="robot_y" type="slide" axis="0 1 0" damping="0.5"/>
       <joint name="robot_yaw" type="hinge" axis="0 0 1" damping="0.01"/>
-      <geom name="robot_palm" type="mesh" mesh="claw_palm" mass="0.32389"
+      <geom name="robot_palm" type="mesh" mesh="claw_palm" mass="0.32390"
             contype="2" conaffinity="2" priority="2" friction="0.39 0.005 0.0001" rgba="0.25 0.35 0.8 1"/>
       <geom name="robot_back" type="mesh" mesh="claw_back" mass="0.16194"
             contype="2" conaffinity="2" priority="2" friction="0.39 0.005 0.0001" rgba="0.25 0.35 0.8 1"/>

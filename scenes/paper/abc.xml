@@ -57,7 +57,7 @@
       <geom name="box_3_1" class="object" type="mesh" mesh="box_3_1" mass="0.010714" friction="0.3 0.005 0.0001" rgba="0.6 0.3 0.8 1"/>
       <geom name="box_3_2" class="object" type="mesh" mesh="box_3_2" mass="0.010714" friction="0.3 0.005 0.0001" rgba="0.6 0.3 0.8 1"/>
       <geom name="box_3_3" class="object" type="mesh" mesh="box_3_3" mass="0.010714" friction="0.3 0.005 0.0001" rgba="0.6 0.3 0.8 1"/>
-      <geom name="box_3_4" class="object" type="mesh" mesh="box_3_4" mass="0.010714" friction="0.3 0.005 0.0001" rgba="0.6 0.3 0.8 1"/>
+      <geom name="box_3_4" class="object" type="mesh" mesh="box_3_4" mass="0.010715" friction="0.3 0.005 0.0001" rgba="0.6 0.3 0.8 1"/>
     </body>
   </worldbody>
   <include file="../../mjcf/robot_actuators.xml"/>
