@@ -207,12 +207,42 @@ def scene_xml(name, s):
 '''
 
 
+# The claw's palm face in nudge's robot frame (mjcf/robots/claw.xml): the authors' palm bar
+# ends at their y = 0.05, the claw's centroid is at their y = 0.050729.
+CLAW_PUSH_FACE = 0.05 - 0.0507287449
+
+# Calibration pushes (scenes/calibration/paper_push_<name>.xml): each paper object alone, its
+# back 5 mm in front of the claw's palm, pushed straight ahead (scenes/README.md).
+CALIBRATION = {"box": NORMAL_BOX, "slippery_box": SLIPPERY_BOX, "c_letter": C, "a_letter": A, "b_letter": B, "wall": WALL_OBJECT}
+
+
+def calibration_xml(name, obj):
+    _, polys, _, _ = obj
+    _, gx, _ = body_centroid(polys)
+    back = min(x for poly in polys for x, _ in poly) - gx
+    s = dict(paper="calibration", problem="-", world="-", x=(-0.5, 2.5), y=(-0.6, 0.6), robot=(0.0, 0.0, -math.pi / 2), walls=[],
+             objects=[(name, obj, (CLAW_PUSH_FACE + 0.005 - back, 0.0, 0.0))], goals=[], object_obstacle_contact=1)
+    xml = scene_xml(f"push_{name}", s)
+    head = f"""<!-- Calibration push for the paper scenes (scenes/README.md, "The paper's scenarios"): the
+     authors' object {obj[0]} alone, its back 5 mm in front of the claw's palm. Not a planning
+     problem (no goal). Written by scripts/make_paper_scenes.py. -->
+"""
+    body = xml[xml.index("<mujoco"):].replace("../../mjcf/", "../../mjcf/")
+    body = body.replace('    <text name="nudge_params" data="' + PARAMS + '"/>\n', "")
+    return head + body
+
+
 def main():
     os.makedirs(OUT, exist_ok=True)
     for name, s in SCENARIOS.items():
         with open(os.path.join(OUT, name + ".xml"), "w") as f:
             f.write(scene_xml(name, s))
         print(f"wrote scenes/paper/{name}.xml")
+    for name, obj in CALIBRATION.items():
+        path = os.path.join(ROOT, "scenes", "calibration", f"paper_push_{name}.xml")
+        with open(path, "w") as f:
+            f.write(calibration_xml(name, obj))
+        print(f"wrote scenes/calibration/paper_push_{name}.xml")
 
 
 if __name__ == "__main__":
