@@ -273,3 +273,18 @@ fn a_scenes_planner_settings_give_way_to_the_command_line() {
     assert_eq!(f(&p["p_rand"]), 0.05, "the config file wins over the scene");
     assert_eq!(p["shortcutters"], "steer", "--param wins over the scene");
 }
+
+#[test]
+fn plans_from_the_paper_scenes_replay_exactly() {
+    // `nudge plan SCENE` with the scene's own settings (bounded by a step limit), then a replay
+    // as any MuJoCo client does it (guide part 2): the claw's meshes and the letters too.
+    let dir = common::TempDir::new("paper-replay");
+    for (_, scene) in SCENES {
+        let out = dir.join(format!("{scene}.json"));
+        let path = format!("scenes/paper/{scene}.xml");
+        let o = Command::new(env!("CARGO_BIN_EXE_nudge")).current_dir(common::repo()).args(["plan", &path, "--quiet", "--step-limit", "300000", "--out"]).arg(&out).output().unwrap();
+        assert!(matches!(o.status.code(), Some(0 | 1)), "{scene}: {}", String::from_utf8_lossy(&o.stderr));
+        let r = Command::new(env!("CARGO_BIN_EXE_nudge")).current_dir(common::repo()).args(["replay", "--allow-unsolved"]).arg(&out).output().unwrap();
+        assert_eq!(r.status.code(), Some(0), "{scene}: {}", String::from_utf8_lossy(&r.stdout));
+    }
+}
