@@ -496,7 +496,8 @@ fn an_existing_records_file_needs_resume_and_the_same_settings() {
         (&["--seed", "8"][..], "--seed"),
         (&["--time-cap", "100"][..], "--time-cap"),
         (&["--step-cap", "5000"][..], "--step-cap"),
-        (&["--rest-velocity", "0.005"][..], "physics '--rest-velocity 0.005'"),
+        (&["--rest-velocity", "0.005"][..], "flags '--rest-velocity 0.005'"),
+        (&["--param", "p_rand=0.2"][..], "flags '--param p_rand=0.2'"),
     ] {
         let mut flags = small.to_vec();
         flags.push("--resume");

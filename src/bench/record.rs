@@ -69,10 +69,11 @@ pub struct TrialRecord {
     /// spent in MuJoCo.
     pub physics_share: f64,
     pub exit_reason: ExitReason,
-    /// The physics flags the trial ran with, as on the command line
-    /// ([`crate::physics::describe_physics`], e.g. `--rest-velocity 0.005 --cone elliptic`); empty
-    /// for the scene's own contact model and the default rest detection (and in records
-    /// written before the field existed).
+    /// The physics and planner flags the trial ran with, as on the command line
+    /// ([`crate::physics::describe_physics`], then any `--param`, e.g. `--rest-velocity 0.005
+    /// --cone elliptic --param primitive_noise=0.5`); empty for the scene's own contact model,
+    /// the default rest detection and the scene's own planner parameters (and in records
+    /// written before the field existed). The name is older than the `--param` part.
     #[serde(default)]
     pub physics: String,
 }

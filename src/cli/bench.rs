@@ -91,6 +91,11 @@ pub struct RunArgs {
     /// A model folder for learned guidance (default: the one under models/ for each robot).
     #[arg(long)]
     pub models: Option<PathBuf>,
+    /// One planner parameter for every trial, KEY=VALUE (repeatable; over each scene's own
+    /// nudge_params, under the budget flags). Records carry these flags, so that a resumed
+    /// study never mixes parameters.
+    #[arg(long = "param", value_name = "KEY=VALUE")]
+    pub params: Vec<String>,
     #[arg(long, short)]
     pub quiet: bool,
     /// The physics every trial runs with (recorded in each record's `physics`).
@@ -156,7 +161,7 @@ fn read_done(path: &Path, plan: &BenchPlan) -> Result<HashSet<(String, String, u
                 return Err(other(format!("another base seed than --seed {}", plan.base_seed)));
             }
             if r.physics != plan.physics {
-                let name = |p: &str| if p.is_empty() { "the default physics".to_string() } else { format!("physics '{p}'") };
+                let name = |p: &str| if p.is_empty() { "the default physics and parameters".to_string() } else { format!("flags '{p}'") };
                 return Err(other(format!("{}, not {}", name(&r.physics), name(&plan.physics))));
             }
         }
@@ -174,7 +179,7 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
     }
     let budget = super::plan::Budget { iterations: Some(args.iterations), time_limit_s: Some(args.time_cap), step_limit: Some(args.step_cap) };
     // Checked before any scene is read, so that a bad budget flag is named as such.
-    super::plan::planner_params(None, None, &[], budget)?;
+    super::plan::planner_params(None, None, &args.params, budget)?;
     let overrides = args.physics.overrides()?;
     let settings = args.physics.settings()?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?.unwrap_or((0, 1));
@@ -192,7 +197,7 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         if scenes.iter().any(|(n, _)| n == &name) {
             return Err(usage(format!("{}: two scenes named '{name}'", path.display())));
         }
-        params.push(super::plan::planner_params(Some((path, &loaded.scene.planner_defaults)), None, &[], budget)?);
+        params.push(super::plan::planner_params(Some((path, &loaded.scene.planner_defaults)), None, &args.params, budget)?);
         scenes.push((name, loaded));
     }
     let inputs: Vec<(&std::path::Path, &'static str)> = args.scenes.iter().map(|s| (s.as_path(), "scene")).collect();
@@ -218,7 +223,7 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         trials: args.trials,
         params,
         settings,
-        physics: nudge::physics::describe_physics(&overrides, &settings),
+        physics: describe_flags(&overrides, &settings, &args.params),
         base_seed: args.seed,
         threads,
         shard,
@@ -325,4 +330,15 @@ fn report(args: ReportArgs) -> Result<Outcome, nudge::Error> {
     print!("{summary}");
     eprintln!("wrote {} (summary.md, plots, ompl/, records.csv)", args.out_dir.display());
     Ok(Outcome::Success)
+}
+
+/// The flags a record carries: the physics that differ ([`nudge::physics::describe_physics`])
+/// and then each `--param`, in the order given.
+fn describe_flags(overrides: &nudge::physics::PhysicsOverrides, settings: &nudge::physics::PropagationSettings, params: &[String]) -> String {
+    let mut flags = nudge::physics::describe_physics(overrides, settings);
+    for p in params {
+        let p: String = p.split_whitespace().collect();
+        flags = if flags.is_empty() { format!("--param {p}") } else { format!("{flags} --param {p}") };
+    }
+    flags
 }
