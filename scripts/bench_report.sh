@@ -38,7 +38,7 @@ if [[ -f results/settings/default.jsonl ]]; then
     } >> "$generated"
 fi
 # The obstacle-free evaluation of the shipped models (deterministic: seeded, and MuJoCo is).
-for robot in gripper disk; do
+for robot in gripper disk claw; do
     [[ -f "models/$robot/model.json" ]] || continue
     {
         echo "### Obstacle-free evaluation, \`$robot\`"

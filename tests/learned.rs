@@ -178,7 +178,7 @@ fn every_shipped_model_matches_the_codes_input_layout_and_its_robot() {
     // models/<robot>/model.json must describe the graphs the code feeds (input names and
     // widths, output widths) and be trained for the robot of the scenes that use it: loading
     // checks both, and a query runs each network once at the planner's batch sizes.
-    for (robot, scene) in [("gripper", "scenes/slalom.xml"), ("disk", "scenes/slalom_disk.xml")] {
+    for (robot, scene) in [("gripper", "scenes/slalom.xml"), ("disk", "scenes/slalom_disk.xml"), ("claw", "scenes/paper/slalom.xml")] {
         let loaded = nudge::open_scene(Path::new(scene), &Default::default()).unwrap();
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
         let dir = nudge::guidance::onnx::find_for_robot(&root, &loaded.scene).unwrap_or_else(|| panic!("no shipped model for the robot of {scene}"));
@@ -208,7 +208,7 @@ fn every_shipped_model_matches_the_codes_input_layout_and_its_robot() {
 fn the_committed_evaluation_figures_are_those_of_the_shipped_models() {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
     let benchmarks = std::fs::read_to_string(repo.join("BENCHMARKS.md")).unwrap();
-    for robot in ["gripper", "disk"] {
+    for robot in ["gripper", "disk", "claw"] {
         let model: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(repo.join(format!("models/{robot}/model.json"))).unwrap()).unwrap();
         let files = model["files"].as_object().unwrap();
         let mut names: Vec<&String> = files.keys().collect();

@@ -273,20 +273,15 @@ pub struct LearnedGenerator {
 /// and keeping `n` of them with probability ∝ exp(-L/temperature) (Gumbel top-k, without replacement)
 /// moves the samples towards that target at the cost of one batched pass of the policy and
 /// the two forward models. `temperature` 0 keeps the `n` lowest.
-///
-/// `prior` more proposals come from the hand-made generator (the robot behind the object,
-/// facing the push) and compete under the same score: where the forward models judge the GAN's
-/// states worse than the hand-made one, the hand-made one is kept. 0 is the paper's generator.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Selection {
     pub proposals: usize,
     pub temperature: f64,
-    pub prior: usize,
 }
 
 impl Selection {
     /// The shipped setting (BENCHMARKS.md, "Learned guidance": measured against others).
-    pub const DEFAULT: Selection = Selection { proposals: 16, temperature: 1e-3, prior: 0 };
+    pub const DEFAULT: Selection = Selection { proposals: 16, temperature: 1e-3 };
 }
 
 /// f_mu and f_sigma2 with the weights of Eq. (2): the expected distance of actions.
@@ -591,15 +586,10 @@ impl Generator for LearnedGenerator {
         };
         // The dry runs at load time checked every graph at two batch sizes (so their batch
         // dimensions are dynamic); a failure here is not input-driven.
-        let mut local = match self.run(&cond, drawn, rng) {
+        let local = match self.run(&cond, drawn, rng) {
             Ok(local) => local,
             Err(e) => panic!("generator {} failed at run time: {e}", self.spec.file.display()),
         };
-        if let Some(sel) = self.selection {
-            // The hand-made proposals, in the object's frame like the GAN's.
-            local.extend(self.fallback.sample_many(query, sel.prior, rng).iter().map(|r| query.object.relative(r)));
-        }
-        let drawn = local.len();
         let chosen: Vec<usize> = match (self.selection, self.scorer.as_mut()) {
             (Some(sel), Some(scorer)) if drawn > n => match scorer.expected_distance(&cond, &local) {
                 Ok(loss) => {
