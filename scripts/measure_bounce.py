@@ -19,21 +19,27 @@ import mujoco
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def bounce(solref):
+def world(solref, box_x, wall):
+    """The normal box at x = box_x on the floor, with a wall at x 0.475..0.525 if `wall`."""
     attr = f'solref="{solref}"' if solref else ""
+    wall_geom = '<geom name="wall" class="wall" pos="0.5 0 0.05" size="0.025 0.5 0.05"/>' if wall else ""
     xml = f"""<mujoco>
   <include file="{ROOT}/mjcf/table.xml"/>
   <worldbody>
     <geom name="floor" type="plane" size="3 3 0.1" contype="1" conaffinity="1"/>
-    <geom name="wall" class="wall" pos="0.5 0 0.05" size="0.025 0.5 0.05"/>
-    <body name="box" pos="0.405 0 0.03">
+    {wall_geom}
+    <body name="box" pos="{box_x} 0 0.03">
       <freejoint/>
       <geom class="object" type="box" size="0.05 0.05 0.03" mass="0.1" friction="0.2 0.005 0.0001" {attr}/>
     </body>
   </worldbody>
 </mujoco>"""
     m = mujoco.MjModel.from_xml_string(xml)
-    d = mujoco.MjData(m)
+    return m, mujoco.MjData(m)
+
+
+def bounce(solref):
+    m, d = world(solref, 0.405, wall=True)
     d.qvel[0] = 0.5
     wall = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "wall")
     before = after = None
@@ -50,19 +56,7 @@ def bounce(solref):
 
 
 def resting_jitter(solref):
-    attr = f'solref="{solref}"' if solref else ""
-    xml = f"""<mujoco>
-  <include file="{ROOT}/mjcf/table.xml"/>
-  <worldbody>
-    <geom name="floor" type="plane" size="3 3 0.1" contype="1" conaffinity="1"/>
-    <body name="box" pos="0 0 0.03">
-      <freejoint/>
-      <geom class="object" type="box" size="0.05 0.05 0.03" mass="0.1" friction="0.2 0.005 0.0001" {attr}/>
-    </body>
-  </worldbody>
-</mujoco>"""
-    m = mujoco.MjModel.from_xml_string(xml)
-    d = mujoco.MjData(m)
+    m, d = world(solref, 0.0, wall=False)
     worst = 0.0
     for step in range(4000):
         mujoco.mj_step(m, d)

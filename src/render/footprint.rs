@@ -155,7 +155,7 @@ pub fn geom_footprint(v: &ModelView, g: usize, frame_body: usize) -> Option<Foot
             }
             Footprint::Polygon(convex_hull(pts))
         }
-        BOX => Footprint::Polygon(convex_hull(box_corners([0.0; 3], [s[0], s[1], s[2]]).into_iter().map(proj).collect())),
+        BOX => Footprint::Polygon(convex_hull(crate::scene::mjcf::box_corners([0.0; 3], [s[0], s[1], s[2]]).into_iter().map(proj).collect())),
         ELLIPSOID => {
             let mut pts = Vec::new();
             for i in 0..=12 {
@@ -171,7 +171,7 @@ pub fn geom_footprint(v: &ModelView, g: usize, frame_body: usize) -> Option<Foot
         _ => {
             // Height fields, SDFs: the geom's bounding box in its own frame.
             let a = v.geom_aabb(g);
-            Footprint::Polygon(convex_hull(box_corners([a[0], a[1], a[2]], [a[3], a[4], a[5]]).into_iter().map(proj).collect()))
+            Footprint::Polygon(convex_hull(crate::scene::mjcf::box_corners([a[0], a[1], a[2]], [a[3], a[4], a[5]]).into_iter().map(proj).collect()))
         }
     };
     match &fp {
@@ -181,17 +181,6 @@ pub fn geom_footprint(v: &ModelView, g: usize, frame_body: usize) -> Option<Foot
     }
 }
 
-fn box_corners(c: [f64; 3], h: [f64; 3]) -> Vec<[f64; 3]> {
-    let mut out = Vec::with_capacity(8);
-    for sx in [-1.0, 1.0] {
-        for sy in [-1.0, 1.0] {
-            for sz in [-1.0, 1.0] {
-                out.push([c[0] + sx * h[0], c[1] + sy * h[1], c[2] + sz * h[2]]);
-            }
-        }
-    }
-    out
-}
 
 /// Points on a circle, counter-clockwise.
 pub fn circle_points(c: [f64; 2], r: f64) -> Vec<[f64; 2]> {

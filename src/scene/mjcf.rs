@@ -177,15 +177,7 @@ impl<'a> ModelView<'a> {
             self.mesh_vertices(self.geom_dataid(g)[0] as usize)
         } else {
             let a = self.geom_aabb(g);
-            let mut corners = Vec::with_capacity(8);
-            for sx in [-1.0, 1.0] {
-                for sy in [-1.0, 1.0] {
-                    for sz in [-1.0, 1.0] {
-                        corners.push([a[0] + sx * a[3], a[1] + sy * a[4], a[2] + sz * a[5]]);
-                    }
-                }
-            }
-            corners
+            box_corners([a[0], a[1], a[2]], [a[3], a[4], a[5]])
         };
         let (p, q) = (self.geom_pos(g), self.geom_quat(g));
         local.iter().map(|v| {
@@ -306,4 +298,17 @@ pub fn rotate(q: &[f64], v: [f64; 3]) -> [f64; 3] {
     // v + 2w (u x v) + 2 u x (u x v), u = (x, y, z)
     let t = [2.0 * (y * v[2] - z * v[1]), 2.0 * (z * v[0] - x * v[2]), 2.0 * (x * v[1] - y * v[0])];
     [v[0] + w * t[0] + (y * t[2] - z * t[1]), v[1] + w * t[1] + (z * t[0] - x * t[2]), v[2] + w * t[2] + (x * t[1] - y * t[0])]
+}
+
+/// The eight corners of the box with centre `c` and half-sizes `h`.
+pub fn box_corners(c: [f64; 3], h: [f64; 3]) -> Vec<[f64; 3]> {
+    let mut out = Vec::with_capacity(8);
+    for sx in [-1.0, 1.0] {
+        for sy in [-1.0, 1.0] {
+            for sz in [-1.0, 1.0] {
+                out.push([c[0] + sx * h[0], c[1] + sy * h[1], c[2] + sz * h[2]]);
+            }
+        }
+    }
+    out
 }
