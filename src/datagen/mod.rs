@@ -150,7 +150,22 @@ impl WorldParts {
 /// needs assets such as meshes (the claw), a top-level include with its own `<asset>` and
 /// `<worldbody>` sections.
 pub fn is_top_level_include(robot: &Path) -> bool {
-    std::fs::read_to_string(robot).is_ok_and(|text| text.contains("<worldbody"))
+    std::fs::read_to_string(robot).is_ok_and(|text| without_xml_comments(&text).contains("<worldbody"))
+}
+
+/// `text` with its `<!-- ... -->` comments removed (an unclosed comment runs to the end).
+fn without_xml_comments(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(i) = rest.find("<!--") {
+        out.push_str(&rest[..i]);
+        rest = match rest[i..].find("-->") {
+            Some(j) => &rest[i + j + 3..],
+            None => "",
+        };
+    }
+    out.push_str(rest);
+    out
 }
 
 fn world_xml(table: &Path, robot: &Path, actuators: &Path, object_geom: &str, extra: &str) -> String {
@@ -353,4 +368,18 @@ pub fn generate(settings: &DatagenSettings, out: &Path, stop: &AtomicBool, on_pr
     npz::write(std::io::BufWriter::new(file), &arrays).map_err(werr)?;
     std::fs::rename(&tmp, out).map_err(werr)?;
     Ok(DatagenReport { samples: n, valid: all.valid.iter().filter(|v| **v).count(), interrupted })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_robot_include_is_top_level_only_when_it_has_a_worldbody_outside_comments() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("mjcf/robots");
+        assert!(is_top_level_include(&root.join("claw.xml")));
+        assert!(!is_top_level_include(&root.join("gripper.xml")), "gripper.xml names <worldbody> only in a comment");
+        assert!(!is_top_level_include(&root.join("disk.xml")));
+        assert_eq!(without_xml_comments("a<!-- b -->c<!-- d"), "ac");
+    }
 }
