@@ -19,6 +19,8 @@ pub enum Error {
     Datagen(#[from] crate::datagen::DatagenError),
     #[error(transparent)]
     File(#[from] crate::files::FileError),
+    #[error(transparent)]
+    Robot(#[from] crate::robot::RobotError),
     /// Valid syntax, invalid meaning (a flag value, an action string, a config entry).
     #[error("{0}")]
     Usage(String),

@@ -14,6 +14,7 @@ pub mod physics;
 pub mod plan;
 pub mod planner;
 pub mod render;
+pub mod robot;
 pub mod scene;
 
 pub use error::Error;

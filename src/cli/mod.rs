@@ -10,6 +10,7 @@ mod physics_args;
 mod plan;
 mod render;
 mod replay;
+mod robot;
 mod shortcut;
 mod simulate;
 
@@ -52,6 +53,8 @@ pub enum Command {
     Render(render::RenderArgs),
     /// Shortcut a written plan (one planned with `shortcutters=none`, say) within a step budget.
     Shortcut(shortcut::ShortcutArgs),
+    /// Robots from other descriptions: `nudge robot import ROBOT.urdf --out mjcf/robots/NAME.xml`.
+    Robot(robot::RobotArgs),
     /// Re-simulate a plan and check that it reproduces (to 1e-9) and reaches every goal.
     Replay(replay::ReplayArgs),
 }
@@ -69,5 +72,6 @@ pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
         Command::EvalGuidance(a) => eval_guidance::run(a),
         Command::Render(a) => render::run(a),
         Command::Shortcut(a) => shortcut::run(a),
+        Command::Robot(a) => robot::run(a),
     }
 }
