@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Retrains a robot's learned guidance end to end, in one command:
 #   scripts/train_robot.sh gripper [--samples N] [--quick]
+#   scripts/train_robot.sh urdf/spatula    (a robot in a subfolder: data/spatula.npz, models/spatula/)
 # 1. nudge datagen: N pushes (default 200000) of random objects by mjcf/robots/<robot>.xml
 #    -> data/<robot>.npz (the claw's objects range lower in mass and friction, below)
 # 2. train/train.py (full profile, or --quick): forward models, policy, MCMC, GAN, ONNX export
@@ -18,6 +19,7 @@ while [[ $# -gt 0 ]]; do
         *) echo "scripts/train_robot.sh: unknown option $1" >&2; exit 2 ;;
     esac
 done
+name="$(basename "$robot")"
 [[ -f "mjcf/robots/$robot.xml" ]] || { echo "scripts/train_robot.sh: mjcf/robots/$robot.xml does not exist" >&2; exit 2; }
 scripts/setup.sh
 cargo build --release --locked --quiet
@@ -28,5 +30,5 @@ ranges=()
 if [[ "$robot" == claw ]]; then
     ranges=(--mass-range 0.008,1.0 --friction-range 0.04,1.0)
 fi
-./target/release/nudge datagen --robot "mjcf/robots/$robot.xml" --samples "$samples" --seed 1 "${ranges[@]}" --out "data/$robot.npz"
-.venv/bin/python train/train.py --data "data/$robot.npz" --out "models/$robot" --seed 1 "${quick[@]}"
+./target/release/nudge datagen --robot "mjcf/robots/$robot.xml" --samples "$samples" --seed 1 "${ranges[@]}" --out "data/$name.npz"
+.venv/bin/python train/train.py --data "data/$name.npz" --out "models/$name" --seed 1 "${quick[@]}"

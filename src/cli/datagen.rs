@@ -11,7 +11,8 @@ pub struct DatagenArgs {
     /// The robot's MJCF include (e.g. mjcf/robots/gripper.xml).
     #[arg(long)]
     pub robot: PathBuf,
-    /// The actuators include (default: ../robot_actuators.xml from the robot's folder).
+    /// The actuators include (default: NAME.actuators.xml beside the robot if it exists, else
+    /// robot_actuators.xml beside table.xml).
     #[arg(long)]
     pub actuators: Option<PathBuf>,
     /// Number of interactions.

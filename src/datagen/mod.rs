@@ -101,17 +101,23 @@ pub struct WorldParts {
 }
 
 impl WorldParts {
-    /// Finds the parts for a robot include: `table.xml` and (unless given) `robot_actuators.xml`
-    /// in the folder above the robot's (as in `mjcf/robots/`).
+    /// Finds the parts for a robot include: `table.xml` in the nearest folder above the robot's
+    /// that holds one (`mjcf/` for `mjcf/robots/gripper.xml` and for an imported
+    /// `mjcf/robots/urdf/spatula.xml`), and, unless given, the actuators: `NAME.actuators.xml`
+    /// beside the robot when there is one (what `nudge robot import` writes), else
+    /// `robot_actuators.xml` beside `table.xml`.
     ///
     /// # Errors
     /// A robot or actuators file that cannot be read, or missing shared parts.
     pub fn for_robot(robot: &Path, actuators: Option<&Path>) -> Result<WorldParts, DatagenError> {
         let abs = robot.canonicalize().map_err(|e| DatagenError::Robot { path: robot.to_path_buf(), message: format!("cannot read the robot: {e}") })?;
-        let folder = abs.parent().and_then(Path::parent).map(Path::to_path_buf).unwrap_or_default();
+        let above = abs.parent().and_then(Path::parent).map(Path::to_path_buf).unwrap_or_default();
+        let folder = above.ancestors().find(|f| f.join("table.xml").is_file()).map(Path::to_path_buf).unwrap_or(above);
         let table = folder.join("table.xml");
+        let own = crate::robot::writer::actuators_path(&abs);
         let actuators = match actuators {
             Some(a) => a.canonicalize().map_err(|e| DatagenError::Robot { path: a.to_path_buf(), message: format!("cannot read the actuators: {e}") })?,
+            None if own.is_file() => own,
             None => folder.join("robot_actuators.xml"),
         };
         for f in [&table, &actuators] {
