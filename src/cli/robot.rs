@@ -110,11 +110,11 @@ fn import(a: ImportArgs) -> Result<Outcome, nudge::Error> {
         }
         packages.push((name.to_string(), PathBuf::from(dir)));
     }
+    nudge::files::check_output(&a.out, &[(&a.urdf, "URDF")])?;
     if a.out.extension().is_none_or(|e| e != "xml") {
         return Err(nudge::Error::Usage(format!("--out {}: the robot include is an .xml file (its actuators go beside it, NAME.actuators.xml)", a.out.display())));
     }
     let actuators = robot::writer::actuators_path(&a.out);
-    nudge::files::check_output(&a.out, &[(&a.urdf, "URDF")])?;
     nudge::files::check_output(&actuators, &[(&a.urdf, "URDF")])?;
 
     let rigid = robot::urdf::read(&a.urdf, &packages)?;

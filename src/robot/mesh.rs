@@ -107,9 +107,15 @@ mod tests {
         std::fs::write(dir.join("b.stl"), bin).unwrap();
         std::fs::write(dir.join("a.stl"), ascii).unwrap();
         std::fs::write(dir.join("m.obj"), obj).unwrap();
+        let sorted = |mut x: Vec<[f32; 3]>| {
+            x.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            x
+        };
         for f in ["b.stl", "a.stl", "m.obj"] {
-            assert_eq!(read_vertices(&dir.join(f)).unwrap(), v.to_vec(), "{f}");
+            assert_eq!(sorted(read_vertices(&dir.join(f)).unwrap()), sorted(v.to_vec()), "{f}");
         }
+        // Each vertex once, in the order of first appearance (triangle 0 is 0, 2, 1).
+        assert_eq!(read_vertices(&dir.join("b.stl")).unwrap(), vec![v[0], v[2], v[1], v[3]]);
         std::fs::write(dir.join("m.dae"), "<COLLADA/>").unwrap();
         assert!(read_vertices(&dir.join("m.dae")).unwrap_err().contains("only STL and OBJ"));
         std::fs::write(dir.join("flat.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\n").unwrap();
