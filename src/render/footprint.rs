@@ -12,6 +12,7 @@ use crate::geometry::Pose2;
 use crate::scene::mjcf::ModelView;
 use crate::scene::LoadedScene;
 use mujoco_rs::mujoco_c as ffi;
+use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 const SPHERE: i32 = ffi::mjtGeom::mjGEOM_SPHERE as i32;
 const CAPSULE: i32 = ffi::mjtGeom::mjGEOM_CAPSULE as i32;
@@ -80,42 +81,26 @@ impl SceneShapes {
     }
 }
 
-type Mat3 = [[f64; 3]; 3];
-
-fn quat_to_mat(q: &[f64]) -> Mat3 {
-    let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
-    let (w, x, y, z) = if n > 0.0 { (q[0] / n, q[1] / n, q[2] / n, q[3] / n) } else { (1.0, 0.0, 0.0, 0.0) };
-    [
-        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)],
-        [2.0 * (x * y + w * z), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - w * x)],
-        [2.0 * (x * z - w * y), 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)],
-    ]
+/// A MuJoCo quaternion (w, x, y, z) as a rotation. MuJoCo normalises them when it compiles; a
+/// zero quaternion (never compiled, but read defensively) is no rotation.
+fn rotation(q: &[f64]) -> UnitQuaternion<f64> {
+    UnitQuaternion::try_new(Quaternion::new(q[0], q[1], q[2], q[3]), 0.0).unwrap_or_else(UnitQuaternion::identity)
 }
 
-fn mat_mul(a: &Mat3, b: &Mat3) -> Mat3 {
-    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+fn pose(pos: &[f64], quat: &[f64]) -> Isometry3<f64> {
+    Isometry3::from_parts(Translation3::new(pos[0], pos[1], pos[2]), rotation(quat))
 }
 
-fn mat_vec(a: &Mat3, v: [f64; 3]) -> [f64; 3] {
-    std::array::from_fn(|i| a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2])
-}
-
-/// The geom's 3-D pose (position, rotation) in the frame of `frame_body`, an ancestor of the
-/// geom's body (0 for the world), composed through the welded bodies between them.
-fn geom_pose_in(v: &ModelView, g: usize, frame_body: usize) -> ([f64; 3], Mat3) {
-    let gp = v.geom_pos(g);
-    let mut p = [gp[0], gp[1], gp[2]];
-    let mut r = quat_to_mat(v.geom_quat(g));
+/// The geom's 3-D pose in the frame of `frame_body`, an ancestor of the geom's body (0 for the
+/// world), composed through the welded bodies between them.
+fn geom_pose_in(v: &ModelView, g: usize, frame_body: usize) -> Isometry3<f64> {
+    let mut p = pose(v.geom_pos(g), v.geom_quat(g));
     let mut b = v.geom_body(g)[0] as usize;
     while b != frame_body && b != 0 {
-        let rb = quat_to_mat(v.body_quat(b));
-        let bp = v.body_pos(b);
-        let q = mat_vec(&rb, p);
-        p = [q[0] + bp[0], q[1] + bp[1], q[2] + bp[2]];
-        r = mat_mul(&rb, &r);
+        p = pose(v.body_pos(b), v.body_quat(b)) * p;
         b = v.body_parent(b)[0] as usize;
     }
-    (p, r)
+    p
 }
 
 /// The top-down footprint of geom `g` in the frame of body `frame_body` (None for planes and
@@ -126,14 +111,15 @@ pub fn geom_footprint(v: &ModelView, g: usize, frame_body: usize) -> Option<Foot
         return None;
     }
     let s = v.geom_size(g);
-    let (p, r) = geom_pose_in(v, g, frame_body);
+    let frame = geom_pose_in(v, g, frame_body);
+    let p = frame.translation.vector;
     // A point of the geom frame, projected to the body frame's x-y.
     let proj = |l: [f64; 3]| {
-        let w = mat_vec(&r, l);
-        [p[0] + w[0], p[1] + w[1]]
+        let w = frame * Point3::from(l);
+        [w.x, w.y]
     };
-    let axis = [r[0][2], r[1][2]];
-    let upright = axis[0].hypot(axis[1]) < 1e-9;
+    let axis = frame.rotation * Vector3::z();
+    let upright = axis.x.hypot(axis.y) < 1e-9;
     let circle = |radius: f64| Footprint::Circle { center: [p[0], p[1]], radius };
     let fp = match kind {
         SPHERE => circle(s[0]),
