@@ -204,7 +204,7 @@ class EndToEnd(unittest.TestCase):
             with open(os.path.join(REPO, folder, "model.json")) as fh:
                 self.assertFalse(os.path.isabs(json.load(fh)["data"]["path"]), folder)
         for name, err in model["onnx_check"]["max_error"].items():
-            self.assertLess(err, 1e-5, name)
+            self.assertLess(err, 1e-4, name)
         # the files load in onnxruntime and take any batch size; outputs respect the contract
         for name, spec in model["files"].items():
             sess = ort.InferenceSession(os.path.join(out, spec["file"]), providers=["CPUExecutionProvider"])

@@ -162,9 +162,12 @@ def generator_graph(gp, pos_scale):
                    "-> robot pose (x, y, cos yaw, sin yaw) in the object frame")
 
 
-def check(model, jax_fn, inputs: dict, tol=1e-5):
+def check(model, jax_fn, inputs: dict, tol=1e-4):
     """Run `model` in onnxruntime and compare with jax_fn(**inputs); error = |a-b| / max(1, |b|).
-    Raises ExportError when the error exceeds tol or shapes differ. Returns the max error."""
+    Raises ExportError when the error exceeds tol or shapes differ. Returns the max error.
+
+    tol 1e-4: both sides compute in float32 and sum in different orders; the 512-wide GAN of
+    the claw differs by 1.3e-5 (a generated pose by 4 um), more than the smaller nets' 1e-6."""
     import onnxruntime as ort
 
     so = ort.SessionOptions()
