@@ -182,12 +182,7 @@ impl MujocoPropagator {
                 return Some(InvalidAction::RobotHitObstacle { obstacle: self.obstacle_label(g), step });
             }
             if !self.scene.object_obstacle_contact {
-                let object = match (ra, rb) {
-                    (GeomRole::Object(i), GeomRole::Obstacle) => Some((i, b)),
-                    (GeomRole::Obstacle, GeomRole::Object(i)) => Some((i, a)),
-                    _ => None,
-                };
-                if let Some((i, g)) = object {
+                if let Some((i, g)) = self.object_obstacle_pair(a, b) {
                     let object = self.scene.objects[i as usize].name.clone();
                     return Some(InvalidAction::ObjectHitObstacle { object, obstacle: self.obstacle_label(g), step });
                 }
@@ -215,13 +210,7 @@ impl MujocoPropagator {
         let contacts = unsafe { std::slice::from_raw_parts(d.contact, d.ncon as usize) };
         let mut pairs = Vec::new();
         for c in contacts.iter().filter(|c| c.exclude == 0) {
-            let (a, b) = (c.geom[0] as usize, c.geom[1] as usize);
-            let pair = match (self.roles[a], self.roles[b]) {
-                (GeomRole::Object(i), GeomRole::Obstacle) => Some((i, b)),
-                (GeomRole::Obstacle, GeomRole::Object(i)) => Some((i, a)),
-                _ => None,
-            };
-            if let Some((i, g)) = pair {
+            if let Some((i, g)) = self.object_obstacle_pair(c.geom[0] as usize, c.geom[1] as usize) {
                 let entry = (self.scene.objects[i as usize].name.clone(), self.obstacle_label(g));
                 if !pairs.contains(&entry) {
                     pairs.push(entry);
@@ -229,6 +218,16 @@ impl MujocoPropagator {
             }
         }
         pairs
+    }
+
+    /// (object index, obstacle geom) when geoms `a` and `b` are a movable object's and a static
+    /// obstacle's, in either order.
+    fn object_obstacle_pair(&self, a: usize, b: usize) -> Option<(u16, usize)> {
+        match (self.roles[a], self.roles[b]) {
+            (GeomRole::Object(i), GeomRole::Obstacle) => Some((i, b)),
+            (GeomRole::Obstacle, GeomRole::Object(i)) => Some((i, a)),
+            _ => None,
+        }
     }
 
     fn obstacle_label(&self, geom: usize) -> String {
