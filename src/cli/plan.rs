@@ -33,9 +33,13 @@ pub struct PlanArgs {
     /// limit it stops a run at the same point on any machine.
     #[arg(long)]
     pub step_limit: Option<u64>,
-    /// The random seed; the same scene, flags and seed give the same plan.
+    /// The random seed; the same scene, flags, seed and thread count give the same plan.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Threads for the search (default: all cores). The plan depends on the count, not on the
+    /// machine or its load: give it to get the same plan on a machine with other cores.
+    #[arg(long)]
+    pub threads: Option<usize>,
     #[command(flatten)]
     pub parameters: ParamArgs,
     /// Where to write the plan (written also when no solution is found).
@@ -169,6 +173,10 @@ impl Progress for Bar {
     }
 }
 
+/// The most search threads `--threads` takes: each holds a MuJoCo model's data and its own
+/// guidance networks.
+const MAX_THREADS: usize = 256;
+
 pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     let overrides = args.physics.overrides()?;
     let settings = args.physics.settings()?;
@@ -198,7 +206,18 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
         (None, Some(_)) => "learned".to_string(),
         (None, None) => nudge::guidance::default_name(&scene, &root).to_string(),
     };
+    let threads = match args.threads {
+        Some(0) => return Err(nudge::Error::Usage("--threads must be at least 1".into())),
+        Some(n) if n > MAX_THREADS => return Err(nudge::Error::Usage(format!("--threads {n}: at most {MAX_THREADS}"))),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(MAX_THREADS),
+    };
     let (mut generator, mut policy) = nudge::guidance::build(&guidance_name, &scene, args.models.as_deref(), &root).map_err(nudge::Error::Usage)?;
+    // Each helper thread has guidance of its own (ONNX sessions are not shared between threads).
+    let mut helper_guidance = Vec::with_capacity(threads - 1);
+    for _ in 1..threads {
+        helper_guidance.push(nudge::guidance::build(&guidance_name, &scene, args.models.as_deref(), &root).map_err(nudge::Error::Usage)?);
+    }
     if !args.quiet {
         for note in nudge::guidance::notes(&guidance_name, &scene, args.models.as_deref(), &root) {
             eprintln!("nudge: note: {}: {note}", args.scene.display());
@@ -222,7 +241,13 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     };
     let mut progress = Bar { bar, total: params.iterations };
     let mut sim = MujocoPropagator::new(&loaded, settings);
-    let result = planner::plan(args.algorithm, &mut sim, guidance, &params, args.seed, &stop, &mut progress);
+    let mut helper_sims: Vec<MujocoPropagator> = (1..threads).map(|_| MujocoPropagator::new(&loaded, settings)).collect();
+    let helpers = helper_sims
+        .iter_mut()
+        .zip(helper_guidance.iter_mut())
+        .map(|(sim, (generator, policy))| (sim, Guidance { name: guidance_name.clone(), generator: generator.as_mut(), policy: policy.as_mut() }))
+        .collect();
+    let result = planner::plan_parallel(args.algorithm, &mut sim, guidance, helpers, &params, args.seed, &stop, &mut progress);
     if let Some(b) = &progress.bar {
         b.finish_and_clear();
     }
@@ -244,9 +269,11 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     let s = &result.stats;
     if !args.quiet {
         eprintln!(
-            "{} with {} guidance: {} after {} iterations ({}), {} propagations, {} nodes, {} slices, {:.2} s (physics {:.0}%)",
+            "{} with {} guidance on {} thread{}: {} after {} iterations ({}), {} propagations, {} nodes, {} slices, {:.2} s (physics {:.0}%)",
             plan.algorithm,
             plan.guidance,
+            threads,
+            if threads == 1 { "" } else { "s" },
             if result.solved { "solved" } else { "not solved" },
             s.iterations,
             s.stop_reason.name(),
@@ -254,7 +281,7 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
             s.nodes,
             s.slices,
             s.planning_time_s,
-            100.0 * s.physics_time_s / s.planning_time_s.max(1e-12),
+            100.0 * s.physics_time_s / (threads as f64 * s.planning_time_s).max(1e-12),
         );
         if result.solved {
             let search = s.first_solution_mj_steps.unwrap_or(0);

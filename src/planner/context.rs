@@ -50,8 +50,8 @@ impl StopReason {
 /// The generator and policy a search uses.
 pub struct Guidance<'g> {
     pub name: String,
-    pub generator: &'g mut dyn Generator,
-    pub policy: &'g mut dyn Policy,
+    pub generator: &'g mut (dyn Generator + Send),
+    pub policy: &'g mut (dyn Policy + Send),
 }
 
 /// Progress reports from the search loop (the CLI draws a bar; tests ignore them).
@@ -64,24 +64,53 @@ pub trait Progress {
 pub struct Silent;
 impl Progress for Silent {}
 
-pub struct Search<'a> {
+/// What one iteration of a planner needs besides the tree: the propagator, the guidance, its
+/// own random numbers, the limits and statistics. A search has one; a parallel search has one
+/// per thread, all reading the same tree (see [`super::parallel`]).
+pub struct Explorer<'a> {
     pub sim: &'a mut MujocoPropagator,
     pub guidance: Guidance<'a>,
     pub params: &'a PlannerParams,
     pub scene: Arc<Scene>,
     pub limits: ActionLimits,
     pub rng: ChaCha8Rng,
-    pub tree: Tree,
     pub stats: Stats,
+    /// While set, no propagation starts that could end past this step counter value (its push
+    /// and the longest settling): shortcutting's budget, kept to the step.
+    pub propagation_cap: Option<u64>,
+}
+
+/// What one iteration found: the node it extends and the actions it propagated from there,
+/// each a new node that extends the one before. An iteration only reads the tree; its
+/// extension is added afterwards ([`Search::commit`]), so iterations can run side by side.
+pub struct Extension {
+    pub from: usize,
+    pub nodes: Vec<Vec<EdgeStep>>,
+}
+
+pub struct Search<'a> {
+    pub ex: Explorer<'a>,
+    pub tree: Tree,
     pub solution: Option<usize>,
     best: (f64, usize),
     stop: &'a AtomicBool,
     /// A step counter value at which the loop stops (anytime improvement's re-searches).
     step_cap_until: Option<u64>,
-    /// While set, no propagation starts that could end past this step counter value (its push
-    /// and the longest settling): shortcutting's budget, kept to the step.
-    pub propagation_cap: Option<u64>,
     started: Instant,
+}
+
+/// A search reads and writes its explorer's fields as its own (`search.sim`, `search.rng`).
+impl<'a> std::ops::Deref for Search<'a> {
+    type Target = Explorer<'a>;
+    fn deref(&self) -> &Explorer<'a> {
+        &self.ex
+    }
+}
+
+impl std::ops::DerefMut for Search<'_> {
+    fn deref_mut(&mut self) -> &mut Self::Target {
+        &mut self.ex
+    }
 }
 
 impl<'a> Search<'a> {
@@ -91,21 +120,13 @@ impl<'a> Search<'a> {
         let best = (scene.goal_distance(&root.objects), 0);
         let solution = scene.is_goal(&root.objects).then_some(0);
         let tree = Tree::new(root, MOVED_TOLERANCE, params.object_yaw_weight, params.robot_yaw_weight);
-        let limits = ActionLimits { velocity: scene.robot.velocity_limits, duration: [params.min_duration, params.max_duration] };
         Search {
-            sim,
-            guidance,
-            params,
-            scene,
-            limits,
-            rng: ChaCha8Rng::seed_from_u64(seed),
+            ex: Explorer::new(sim, guidance, params, seed),
             tree,
-            stats: Stats::default(),
             solution,
             best,
             stop,
             step_cap_until: None,
-            propagation_cap: None,
             started: Instant::now(),
         }
     }
@@ -142,10 +163,6 @@ impl<'a> Search<'a> {
         self.solution = self.scene.is_goal(root).then_some(0);
         self.rng = ChaCha8Rng::seed_from_u64(seed);
         self.step_cap_until = Some(until_steps);
-    }
-
-    pub fn timestep(&self) -> f64 {
-        self.sim.timestep()
     }
 
     /// Whether the loop must end before iteration `iteration` (0-based).
@@ -210,6 +227,55 @@ impl<'a> Search<'a> {
         self.stats.best_goal_distance = self.best.0;
     }
 
+    /// The plan-file kind of an action: random as intended, else by its effect.
+    pub fn kind_of(intended: ActionKind, before: &RestState, after: &RestState) -> ActionKind {
+        match intended {
+            ActionKind::Random => ActionKind::Random,
+            _ if objects_moved(&before.objects, &after.objects) => ActionKind::Transfer,
+            _ => ActionKind::Transit,
+        }
+    }
+
+    /// EXTENDSTEP for a whole iteration: adds its extension to the tree, node by node, each
+    /// tested against the goal, until one reaches it.
+    pub fn commit(&mut self, extension: Extension) {
+        let mut parent = extension.from;
+        for edge in extension.nodes {
+            parent = self.add_node(parent, edge);
+            if self.solution.is_some() {
+                break;
+            }
+        }
+    }
+
+    /// Adds an edge (one or more propagated actions) to the tree and tests the goal.
+    pub fn add_node(&mut self, from: usize, edge: Vec<EdgeStep>) -> usize {
+        let t = Instant::now();
+        let id = self.tree.add(from, edge);
+        self.stats.tree_time_s += t.elapsed().as_secs_f64();
+        let objects = &self.tree.nodes[id].state.objects;
+        let d = self.scene.goal_distance(objects);
+        if d < self.best.0 {
+            self.best = (d, id);
+        }
+        if self.solution.is_none() && self.scene.is_goal(objects) {
+            self.solution = Some(id);
+        }
+        id
+    }
+}
+
+impl<'a> Explorer<'a> {
+    pub fn new(sim: &'a mut MujocoPropagator, guidance: Guidance<'a>, params: &'a PlannerParams, seed: u64) -> Self {
+        let scene = sim.scene().clone();
+        let limits = ActionLimits { velocity: scene.robot.velocity_limits, duration: [params.min_duration, params.max_duration] };
+        Explorer { sim, guidance, params, scene, limits, rng: ChaCha8Rng::seed_from_u64(seed), stats: Stats::default(), propagation_cap: None }
+    }
+
+    pub fn timestep(&self) -> f64 {
+        self.sim.timestep()
+    }
+
     /// Propagates one action from `state`; the rest state or `None` when it is invalid.
     pub fn propagate(&mut self, state: &RestState, command: Command) -> Option<(Action, u32, RestState)> {
         let action = Action::from_duration(command.ctrl, command.duration, self.timestep());
@@ -231,37 +297,11 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// The plan-file kind of an action: random as intended, else by its effect.
-    pub fn kind_of(intended: ActionKind, before: &RestState, after: &RestState) -> ActionKind {
-        match intended {
-            ActionKind::Random => ActionKind::Random,
-            _ if objects_moved(&before.objects, &after.objects) => ActionKind::Transfer,
-            _ => ActionKind::Transit,
-        }
-    }
-
-    /// EXTENDSTEP: propagate from node `from`, add the result to the tree, test the goal.
-    pub fn extend(&mut self, from: usize, command: Command, intended: ActionKind) -> Option<usize> {
-        let state = self.tree.nodes[from].state.clone();
-        let (action, settle_steps, end) = self.propagate(&state, command)?;
-        let kind = Self::kind_of(intended, &state, &end);
-        Some(self.add_node(from, vec![EdgeStep { action, kind, settle_steps, end }]))
-    }
-
-    /// Adds an edge (one or more propagated actions) to the tree and tests the goal.
-    pub fn add_node(&mut self, from: usize, edge: Vec<EdgeStep>) -> usize {
-        let t = Instant::now();
-        let id = self.tree.add(from, edge);
-        self.stats.tree_time_s += t.elapsed().as_secs_f64();
-        let objects = &self.tree.nodes[id].state.objects;
-        let d = self.scene.goal_distance(objects);
-        if d < self.best.0 {
-            self.best = (d, id);
-        }
-        if self.solution.is_none() && self.scene.is_goal(objects) {
-            self.solution = Some(id);
-        }
-        id
+    /// Propagates `command` from `state` as an action of intended kind `intended`.
+    pub fn step(&mut self, state: &RestState, command: Command, intended: ActionKind) -> Option<EdgeStep> {
+        let (action, settle_steps, end) = self.propagate(state, command)?;
+        let kind = Search::kind_of(intended, state, &end);
+        Some(EdgeStep { action, kind, settle_steps, end })
     }
 
     /// A uniformly random control in U.

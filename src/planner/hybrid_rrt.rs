@@ -5,31 +5,31 @@
 //! simulated); every candidate is propagated as a black box and the one ending closest to the
 //! sampled composite state is kept.
 
-use super::context::Search;
-use super::tree::{composite_distance, EdgeStep};
+use super::context::{Explorer, Extension, Search};
+use super::tree::{composite_distance, EdgeStep, Tree};
 use crate::guidance::simple::standard_normal;
 use crate::guidance::Command;
 use crate::plan::ActionKind;
 use rand::Rng;
 
-/// One extension; each control sample is a primitive with probability `primitive_probability`
-/// (1 - `action_noise`), else a uniformly random control.
-pub fn iteration(search: &mut Search, primitive_probability: f64) {
+/// One extension against `tree`, which it only reads; each control sample is a primitive with
+/// probability `primitive_probability` (1 - `action_noise`), else a uniformly random control.
+pub fn explore(search: &mut Explorer, tree: &Tree, primitive_probability: f64) -> Extension {
     let robot_sample = search.uniform_robot_pose();
     let objects_sample = search.sample_arrangement();
     let t0 = std::time::Instant::now();
-    let near = search.tree.nearest_composite(&robot_sample, &objects_sample, search.params.robot_weight);
+    let near = tree.nearest_composite(&robot_sample, &objects_sample, search.params.robot_weight);
     search.stats.tree_time_s += t0.elapsed().as_secs_f64();
-    let start = search.tree.nodes[near].state.clone();
+    let start = &tree.nodes[near].state;
 
     let mut best: Option<(f64, Vec<EdgeStep>)> = None;
     for _ in 0..search.params.control_samples {
         let plan = if primitive_probability > 0.0 && search.rng.gen_bool(primitive_probability) {
-            primitive(search, &start, &objects_sample)
+            primitive(search, start, &objects_sample)
         } else {
             vec![(search.random_command(), ActionKind::Random)]
         };
-        let Some(edge) = run_black_box(search, &start, &plan) else { continue };
+        let Some(edge) = run_black_box(search, start, &plan) else { continue };
         let end = &edge.last().expect("non-empty").end;
         let p = search.params;
         let d = composite_distance(end, &robot_sample, &objects_sample, p.robot_weight, p.robot_yaw_weight, p.object_yaw_weight);
@@ -37,13 +37,11 @@ pub fn iteration(search: &mut Search, primitive_probability: f64) {
             best = Some((d, edge));
         }
     }
-    if let Some((_, edge)) = best {
-        search.add_node(near, edge);
-    }
+    Extension { from: near, nodes: best.map(|(_, edge)| edge).into_iter().collect() }
 }
 
 /// An object-centric primitive for a random object (targets favoured by target_bias).
-fn primitive(search: &mut Search, start: &crate::physics::RestState, desired: &[crate::geometry::Pose2]) -> Vec<(Command, ActionKind)> {
+fn primitive(search: &mut Explorer, start: &crate::physics::RestState, desired: &[crate::geometry::Pose2]) -> Vec<(Command, ActionKind)> {
     let t = match search.choose_target(&start.objects) {
         Some(t) => t,
         None => {
@@ -68,7 +66,7 @@ fn primitive(search: &mut Search, start: &crate::physics::RestState, desired: &[
 }
 
 /// Propagates a sequence of commands; `None` if any is invalid.
-fn run_black_box(search: &mut Search, start: &crate::physics::RestState, plan: &[(Command, ActionKind)]) -> Option<Vec<EdgeStep>> {
+fn run_black_box(search: &mut Explorer, start: &crate::physics::RestState, plan: &[(Command, ActionKind)]) -> Option<Vec<EdgeStep>> {
     let mut edge = Vec::with_capacity(plan.len());
     let mut state = start.clone();
     for &(command, intended) in plan {

@@ -4,13 +4,14 @@
 
 mod context;
 mod hybrid_rrt;
+mod parallel;
 pub mod params;
 mod rrt;
 pub mod shortcut;
 mod slice_rrt;
 pub mod tree;
 
-pub use context::{steer, Guidance, Progress, Search, Silent, StopReason};
+pub use context::{steer, Explorer, Guidance, Progress, Search, Silent, StopReason};
 pub use params::{Algorithm, PlannerParams};
 
 use crate::physics::MujocoPropagator;
@@ -74,6 +75,9 @@ pub struct Stats {
     /// Wall-clock of shortcutting and of improvement (improvement's shortcutting included there).
     pub shortcut_time_s: f64,
     pub improve_time_s: f64,
+    /// Threads the search ran on (`nudge plan --threads`); with more than one, the `_time_s`
+    /// fields of physics and guidance add up over threads.
+    pub threads: usize,
 }
 
 /// A planner's answer: the actions to the goal, or to the node closest to it (approximate).
@@ -83,18 +87,34 @@ pub struct PlanResult {
     pub stats: Stats,
 }
 
-/// Runs the search loop of `algorithm` until a solution, a budget, or Ctrl-C.
+/// One iteration of `algorithm` against `tree` (read only): what it would add.
+pub(crate) fn explore(algorithm: Algorithm, ex: &mut context::Explorer, tree: &tree::Tree) -> context::Extension {
+    match algorithm {
+        Algorithm::SliceRrt => slice_rrt::explore(ex, tree),
+        Algorithm::HybridRrt => hybrid_rrt::explore(ex, tree, 1.0 - ex.params.action_noise),
+        Algorithm::Rrt => rrt::explore(ex, tree),
+    }
+}
+
+/// Runs the search loop of `algorithm` until a solution, a budget, or Ctrl-C: each iteration
+/// explores against the tree as it is and is added to it before the next one starts.
 pub(crate) fn search_loop(algorithm: Algorithm, search: &mut Search, progress: &mut dyn Progress) {
     let mut j = 0;
     while !search.should_stop(j) {
-        match algorithm {
-            Algorithm::SliceRrt => slice_rrt::iteration(search),
-            Algorithm::HybridRrt => hybrid_rrt::iteration(search, 1.0 - search.params.action_noise),
-            Algorithm::Rrt => rrt::iteration(search),
-        }
+        let extension = explore(algorithm, &mut search.ex, &search.tree);
+        search.commit(extension);
         search.found_at(j);
         search.report(j, progress);
         j += 1;
+    }
+}
+
+/// [`search_loop`] on the search's explorer alone, or batch-parallel with helpers.
+fn run_loop(algorithm: Algorithm, search: &mut Search, helpers: &mut [context::Explorer], seed: u64, progress: &mut dyn Progress) {
+    if helpers.is_empty() {
+        search_loop(algorithm, search, progress);
+    } else {
+        parallel::search_loop(algorithm, search, helpers, seed, progress);
     }
 }
 
@@ -114,9 +134,28 @@ pub fn plan<'a>(
     stop: &'a AtomicBool,
     progress: &mut dyn Progress,
 ) -> PlanResult {
+    plan_parallel(algorithm, sim, guidance, Vec::new(), params, seed, stop, progress)
+}
+
+/// [`plan`] on `1 + helpers.len()` threads, each helper with a propagator and guidance of its
+/// own for the same scene (see [`parallel`]): the same seed and thread count give the same
+/// plan. Shortcutting runs on the calling thread.
+#[allow(clippy::too_many_arguments)]
+pub fn plan_parallel<'a>(
+    algorithm: Algorithm,
+    sim: &'a mut MujocoPropagator,
+    guidance: Guidance<'a>,
+    helpers: Vec<(&'a mut MujocoPropagator, Guidance<'a>)>,
+    params: &'a PlannerParams,
+    seed: u64,
+    stop: &'a AtomicBool,
+    progress: &mut dyn Progress,
+) -> PlanResult {
     let started = std::time::Instant::now();
+    let mut helpers: Vec<context::Explorer> = helpers.into_iter().map(|(sim, guidance)| context::Explorer::new(sim, guidance, params, seed)).collect();
     let mut search = Search::new(sim, guidance, params, seed, stop);
-    search_loop(algorithm, &mut search, progress);
+    search.stats.threads = helpers.len() + 1;
+    run_loop(algorithm, &mut search, &mut helpers, seed, progress);
     let (solved, node) = search.result_node();
     let mut actions = search.tree.path_to(node);
     let dt = search.timestep();
@@ -133,12 +172,12 @@ pub fn plan<'a>(
         search.stats.shortcut_time_s = t.elapsed().as_secs_f64();
         if params.improve_steps > 0 {
             let t = std::time::Instant::now();
-            actions = improve(algorithm, &mut search, &start, actions, seed, progress);
+            actions = improve(algorithm, &mut search, &mut helpers, &start, actions, seed, progress);
             search.stats.improve_time_s = t.elapsed().as_secs_f64();
         }
     }
     close_stats(&mut search, &actions, started);
-    PlanResult { solved, actions, stats: search.stats }
+    PlanResult { solved, actions, stats: std::mem::take(&mut search.stats) }
 }
 
 /// The statistics of the plan written, once shortcutting (and improvement) are done.
@@ -192,6 +231,7 @@ pub fn shortcut_existing<'a>(
     use crate::physics::Propagator;
     let started = std::time::Instant::now();
     let mut search = Search::new(sim, guidance, params, seed, stop);
+    search.stats.threads = 1;
     let start = search.tree.nodes[0].state.clone();
     let mut state = start.clone();
     let mut path = Vec::with_capacity(actions.len());
@@ -217,7 +257,7 @@ pub fn shortcut_existing<'a>(
     search.stats.shortcut = sc;
     search.stats.shortcut_time_s = started.elapsed().as_secs_f64();
     close_stats(&mut search, &actions, started);
-    Ok(PlanResult { solved: true, actions, stats: search.stats })
+    Ok(PlanResult { solved: true, actions, stats: std::mem::take(&mut search.stats) })
 }
 
 /// The seed of re-search `round` (1, 2, ...): a SplitMix64 mix of the plan's seed and the round, so
@@ -234,7 +274,7 @@ fn improve_seed(seed: u64, round: u64) -> u64 {
 /// until `improve_steps` MuJoCo steps are spent or Ctrl-C. A fresh tree each round gives
 /// routes the first tree would not (RRT trees are not rewired, so a grown tree's later
 /// solutions mostly extend its first one).
-fn improve(algorithm: Algorithm, search: &mut Search, start: &crate::physics::RestState, mut best: Vec<EdgeStep>, seed: u64, progress: &mut dyn Progress) -> Vec<EdgeStep> {
+fn improve(algorithm: Algorithm, search: &mut Search, helpers: &mut [context::Explorer], start: &crate::physics::RestState, mut best: Vec<EdgeStep>, seed: u64, progress: &mut dyn Progress) -> Vec<EdgeStep> {
     let params = search.params;
     let steps0 = search.sim.counters.mj_steps;
     let until = steps0.saturating_add(params.improve_steps);
@@ -246,8 +286,9 @@ fn improve(algorithm: Algorithm, search: &mut Search, start: &crate::physics::Re
         round += 1;
         search.stats.improve_searches += 1;
         let steps_before = search.sim.counters.mj_steps;
-        search.restart(improve_seed(seed, round), until);
-        search_loop(algorithm, search, &mut Silent);
+        let round_seed = improve_seed(seed, round);
+        search.restart(round_seed, until);
+        run_loop(algorithm, search, helpers, round_seed, &mut Silent);
         let (solved, node) = search.result_node();
         if !solved {
             // A re-search that spent nothing, or ran into the run's own time or step limit,

@@ -1,8 +1,9 @@
 //! The naive kinodynamic rearrangement RRT: composite-state samples, random controls, best of k
 //! (HybridActionRRT without primitives).
 
-use super::context::Search;
+use super::context::{Explorer, Extension};
+use super::tree::Tree;
 
-pub fn iteration(search: &mut Search) {
-    super::hybrid_rrt::iteration(search, 0.0);
+pub fn explore(ex: &mut Explorer, tree: &Tree) -> Extension {
+    super::hybrid_rrt::explore(ex, tree, 0.0)
 }

@@ -1,54 +1,55 @@
 //! Algorithm 1: the slice-based rearrangement RRT, step for step.
 
-use super::context::Search;
+use super::context::{Explorer, Extension};
+use super::tree::Tree;
 use crate::plan::ActionKind;
 use rand::Rng;
 
-pub fn iteration(search: &mut Search) {
+/// One iteration against `tree`, which it only reads: the nodes it would add, for
+/// [`super::Search::commit`]. An extension stops at the first node that reaches the goal.
+pub fn explore(ex: &mut Explorer, tree: &Tree) -> Extension {
     // 5-6: a target slice s^d and the closest explored slice s^a.
-    let desired = search.sample_arrangement();
+    let desired = ex.sample_arrangement();
     let t0 = std::time::Instant::now();
-    let slice = search.tree.nearest_slice(&desired);
-    search.stats.tree_time_s += t0.elapsed().as_secs_f64();
-    let representative = search.tree.nodes[search.tree.slices[slice].nodes[0]].state.clone();
+    let slice = tree.nearest_slice(&desired);
+    ex.stats.tree_time_s += t0.elapsed().as_secs_f64();
+    let representative = &tree.nodes[tree.slices[slice].nodes[0]].state;
 
     // 7-11: what to move, and the robot state to go to.
-    let target = search.choose_target(&representative.objects);
+    let target = ex.choose_target(&representative.objects);
     let robot_goal = match target {
-        None => search.uniform_robot_pose(),
-        Some(t) => search.generate(&representative, t, &desired[t]),
+        None => ex.uniform_robot_pose(),
+        Some(t) => ex.generate(representative, t, &desired[t]),
     };
 
     // 12: the closest robot state in s^a.
     let t0 = std::time::Instant::now();
-    let near = search.tree.nearest_in_slice(slice, &robot_goal);
-    search.stats.tree_time_s += t0.elapsed().as_secs_f64();
+    let near = tree.nearest_in_slice(slice, &robot_goal);
+    ex.stats.tree_time_s += t0.elapsed().as_secs_f64();
+    let mut extension = Extension { from: near, nodes: Vec::new() };
+    let mut at = tree.nodes[near].state.clone();
 
     // 14-15: a random control with probability p_rand.
-    if search.rng.gen_bool(search.params.p_rand) {
-        let u = search.random_command();
-        search.extend(near, u, ActionKind::Random);
-        return;
+    if ex.rng.gen_bool(ex.params.p_rand) {
+        let u = ex.random_command();
+        extension.nodes.extend(ex.step(&at, u, ActionKind::Random).map(|e| vec![e]));
+        return extension;
     }
 
     // 18-19: transit towards the generated state (a chain of STEER actions).
-    let from = search.tree.nodes[near].state.robot;
-    let mut reached = Some(near);
-    for command in search.steer(&from, &robot_goal) {
-        let at = reached.expect("only continued while valid");
-        reached = search.extend(at, command, ActionKind::Transit);
-        if reached.is_none() || search.solution.is_some() {
-            break;
+    for command in ex.steer(&at.robot, &robot_goal) {
+        let Some(edge) = ex.step(&at, command, ActionKind::Transit) else { return extension };
+        at = edge.end.clone();
+        extension.nodes.push(vec![edge]);
+        if ex.scene.is_goal(&at.objects) {
+            return extension;
         }
     }
 
     // 20-22: transfer with the policy.
-    if let (Some(t), Some(b)) = (target, reached) {
-        if search.solution.is_some() {
-            return;
-        }
-        let state = search.tree.nodes[b].state.clone();
-        let u = search.policy(&state.robot, &state.objects[t], t, &desired[t]);
-        search.extend(b, u, ActionKind::Transfer);
+    if let Some(t) = target {
+        let u = ex.policy(&at.robot, &at.objects[t], t, &desired[t]);
+        extension.nodes.extend(ex.step(&at, u, ActionKind::Transfer).map(|e| vec![e]));
     }
+    extension
 }

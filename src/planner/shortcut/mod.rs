@@ -196,9 +196,7 @@ pub(crate) fn line_is_free(search: &mut Search, at: &RestState, a: &Pose2, b: &P
 
 /// Propagates `command` from `state` as an action of intended kind `intended`.
 pub(crate) fn step(search: &mut Search, state: &RestState, command: crate::guidance::Command, intended: ActionKind) -> Option<EdgeStep> {
-    let (action, settle_steps, end) = search.propagate(state, command)?;
-    let kind = Search::kind_of(intended, state, &end);
-    Some(EdgeStep { action, kind, settle_steps, end })
+    search.ex.step(state, command, intended)
 }
 
 /// Re-propagates an old action (same control and step count) from `state`.
