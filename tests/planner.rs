@@ -133,6 +133,48 @@ fn the_same_seed_gives_the_same_shortcut_plan_under_background_load() {
 }
 
 #[test]
+fn several_threads_give_the_same_plan_under_load_and_it_replays() {
+    // A batch-parallel search: the plan depends on (seed, threads), not on which thread ran
+    // which iteration, so a loaded machine (two busy threads beside the planner's) writes the
+    // same plan, byte for byte apart from wall-clock fields.
+    let dir = TempDir::new("planner-threads");
+    for (algorithm, scene, threads) in [("slice-rrt", "scenes/slalom.xml", "2"), ("slice-rrt", "scenes/push_one.xml", "3"), ("hybrid-rrt", "scenes/push_one.xml", "2")] {
+        let (a, b) = (dir.join(format!("{algorithm}-{threads}-a.json")), dir.join(format!("{algorithm}-{threads}-b.json")));
+        let flags = ["--iterations", "3000", "--threads", threads];
+        assert_eq!(plan(scene, algorithm, 4, &a, &flags).status.code(), Some(0), "{algorithm} {scene}");
+        {
+            let _load = BusyLoad::start(2);
+            assert_eq!(plan(scene, algorithm, 4, &b, &flags).status.code(), Some(0), "{algorithm} {scene}");
+        }
+        let (pa, pb) = (without_wall_clock(read_json(&a)), without_wall_clock(read_json(&b)));
+        assert_eq!(pa, pb, "{algorithm} {scene} --threads {threads}");
+        assert_eq!(pa["stats"]["threads"].as_u64(), Some(threads.parse().unwrap()));
+        let r = Command::new(bin()).arg("replay").arg(&a).output().unwrap();
+        assert_eq!(r.status.code(), Some(0), "{}", String::from_utf8_lossy(&r.stdout));
+    }
+    // One thread is the sequential search; two explore in batches, so they differ.
+    let (one, two) = (dir.join("one.json"), dir.join("two.json"));
+    let raw = ["--iterations", "3000", "--param", "shortcutters=none"];
+    assert_eq!(plan("scenes/slalom.xml", "slice-rrt", 4, &one, &[&raw[..], &["--threads", "1"]].concat()).status.code(), Some(0));
+    assert_eq!(plan("scenes/slalom.xml", "slice-rrt", 4, &two, &[&raw[..], &["--threads", "2"]].concat()).status.code(), Some(0));
+    assert_eq!(read_json(&one)["stats"]["threads"], 1);
+    assert_ne!(read_json(&one)["actions"], read_json(&two)["actions"]);
+}
+
+#[test]
+fn a_bad_thread_count_is_refused_in_one_line() {
+    let dir = TempDir::new("planner-threads-bad");
+    for (threads, expect) in [("0", "--threads must be at least 1"), ("100000", "--threads 100000: at most 256"), ("two", "--threads")] {
+        let out = dir.join("t.json");
+        let o = plan("scenes/push_one.xml", "slice-rrt", 1, &out, &["--threads", threads]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{threads}: {err}");
+        assert!(err.contains(expect), "{threads}: {err}");
+        assert!(!out.exists(), "{threads}: a plan was written");
+    }
+}
+
+#[test]
 fn ctrl_c_during_improvement_writes_the_best_plan_so_far_and_it_replays() {
     let dir = TempDir::new("planner-improve-int");
     let out = dir.join("i.json");

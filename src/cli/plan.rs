@@ -283,6 +283,9 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
             s.planning_time_s,
             100.0 * s.physics_time_s / (threads as f64 * s.planning_time_s).max(1e-12),
         );
+        if threads > 1 && s.parallel_wall_s > 0.0 {
+            eprintln!("threads: busy {:.0}% of the search's batches ({} iterations per thread per batch)", 100.0 * s.parallel_busy_s / (threads as f64 * s.parallel_wall_s), params.parallel_batch);
+        }
         if result.solved {
             let search = s.first_solution_mj_steps.unwrap_or(0);
             let after = s.mj_steps.saturating_sub(search);

@@ -78,6 +78,11 @@ pub struct Stats {
     /// Threads the search ran on (`nudge plan --threads`); with more than one, the `_time_s`
     /// fields of physics and guidance add up over threads.
     pub threads: usize,
+    /// With several threads: the wall-clock of the search's batches, and the seconds the
+    /// threads spent exploring in them; `parallel_busy_s / (threads * parallel_wall_s)` is the
+    /// share of the threads' time that did work (the rest waited for a batch's last iteration).
+    pub parallel_wall_s: f64,
+    pub parallel_busy_s: f64,
 }
 
 /// A planner's answer: the actions to the goal, or to the node closest to it (approximate).

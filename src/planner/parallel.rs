@@ -37,7 +37,10 @@ pub(crate) fn search_loop(algorithm: Algorithm, search: &mut Search, helpers: &m
     let mut j = 0;
     while !search.should_stop(j) {
         let size = per_batch.min(search.params.iterations - j) as usize;
-        let extensions = explore_batch(algorithm, search, helpers, seed, j, size);
+        let t = std::time::Instant::now();
+        let (extensions, busy) = explore_batch(algorithm, search, helpers, seed, j, size);
+        search.stats.parallel_wall_s += t.elapsed().as_secs_f64();
+        search.stats.parallel_busy_s += busy;
         // The helpers' steps count as the search's own, so that step limits, budgets and the
         // statistics see all of them.
         for (helper, seen) in helpers.iter().zip(merged.iter_mut()) {
@@ -61,19 +64,20 @@ pub(crate) fn search_loop(algorithm: Algorithm, search: &mut Search, helpers: &m
 }
 
 /// Iterations `first..first + size` against the search's tree, on the search's explorer and
-/// the helpers; their extensions in index order.
-fn explore_batch(algorithm: Algorithm, search: &mut Search, helpers: &mut [Explorer], seed: u64, first: u64, size: usize) -> Vec<Extension> {
+/// the helpers: their extensions in index order, and the seconds the threads spent on them.
+fn explore_batch(algorithm: Algorithm, search: &mut Search, helpers: &mut [Explorer], seed: u64, first: u64, size: usize) -> (Vec<Extension>, f64) {
     let next = AtomicUsize::new(0);
-    let slots: Vec<Mutex<Option<Extension>>> = (0..size).map(|_| Mutex::new(None)).collect();
+    let slots: Vec<Mutex<Option<(Extension, f64)>>> = (0..size).map(|_| Mutex::new(None)).collect();
     let tree = &search.tree;
     let work = |ex: &mut Explorer| loop {
         let k = next.fetch_add(1, Ordering::Relaxed);
         if k >= size {
             break;
         }
+        let t = std::time::Instant::now();
         ex.rng = iteration_rng(seed, first + k as u64);
         let extension = super::explore(algorithm, ex, tree);
-        *slots[k].lock().unwrap_or_else(|e| e.into_inner()) = Some(extension);
+        *slots[k].lock().unwrap_or_else(|e| e.into_inner()) = Some((extension, t.elapsed().as_secs_f64()));
     };
     std::thread::scope(|scope| {
         for helper in helpers.iter_mut() {
@@ -81,7 +85,9 @@ fn explore_batch(algorithm: Algorithm, search: &mut Search, helpers: &mut [Explo
         }
         work(&mut search.ex);
     });
-    slots.into_iter().map(|slot| slot.into_inner().unwrap_or_else(|e| e.into_inner()).expect("every iteration of a batch runs")).collect()
+    let done: Vec<(Extension, f64)> = slots.into_iter().map(|slot| slot.into_inner().unwrap_or_else(|e| e.into_inner()).expect("every iteration of a batch runs")).collect();
+    let busy = done.iter().map(|(_, s)| s).sum();
+    (done.into_iter().map(|(e, _)| e).collect(), busy)
 }
 
 /// Adds what `now` counted since `seen` to `total`.
