@@ -155,3 +155,20 @@ fn a_static_obstacle_the_robot_cannot_collide_with_is_warned_about() {
         assert!(!String::from_utf8_lossy(&o.stdout).contains("warning:"), "{s}");
     }
 }
+
+#[test]
+fn a_scene_with_more_bodies_than_nudge_takes_is_refused_before_mujoco_parses_it() {
+    // MuJoCo's parser and compiler take minutes for 10,000 bodies; nudge counts first.
+    let dir = TempDir::new("hostile-bodies");
+    let bodies = |n: usize| (0..n).map(|i| format!("<body name=\"b{i}\" pos=\"{} {} 0.05\"><freejoint/><geom type=\"box\" size=\"0.03 0.03 0.03\"/></body>\n", (i % 100) as f64 * 0.1, (i / 100) as f64 * 0.1)).collect::<String>();
+    let big = dir.join("big.xml");
+    std::fs::write(&big, format!("<mujoco><worldbody><geom type=\"plane\" size=\"20 20 0.1\"/>\n<!-- <body name=\"commented\"/> -->\n{}</worldbody></mujoco>", bodies(10_000))).unwrap();
+    refused(&dir, &["inspect", "big.xml"], &["big.xml", "10000 bodies", "at most 1000"], &[&big]);
+    refused(&dir, &["plan", "big.xml", "--out", "p.json"], &["big.xml", "10000 bodies"], &[&big]);
+    // The bodies of an included file count too.
+    let part = dir.join("part.xml");
+    std::fs::write(&part, format!("<mujoco>{}</mujoco>", bodies(1200))).unwrap();
+    let host = dir.join("host.xml");
+    std::fs::write(&host, "<mujoco><worldbody><geom type=\"plane\" size=\"20 20 0.1\"/><include file=\"part.xml\"/></worldbody></mujoco>").unwrap();
+    refused(&dir, &["inspect", "host.xml"], &["host.xml", "1200 bodies"], &[&host, &part]);
+}

@@ -16,6 +16,9 @@ pub enum SceneError {
     /// MuJoCo compiled the MJCF but warned (for example about a NaN in an attribute).
     #[error("{path}: MuJoCo warns while compiling the scene: {message}")]
     CompileWarning { path: PathBuf, message: String },
+    /// More bodies than nudge takes (README, "Resource limits").
+    #[error("{path}: {bodies} bodies; nudge takes at most {limit} (MuJoCo's compile time grows with the square of the body count, and every propagation steps them all)")]
+    TooManyBodies { path: PathBuf, bodies: usize, limit: usize },
     /// A nudge scene convention (README "Scene conventions") is broken.
     #[error("{path}: {element}: {rule}")]
     Convention { path: PathBuf, element: String, rule: String },

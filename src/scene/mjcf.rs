@@ -74,6 +74,18 @@ pub fn compile(path: &Path) -> Result<MjModel, SceneError> {
     }
     take_warnings();
     let mut buffer = vec![0 as std::os::raw::c_char; 4096];
+    // MuJoCo's parser and compiler both take time about quadratic in the bodies (10,000 take
+    // minutes): count `<body` tags in the text first, then the parsed bodies exactly.
+    let tags = count_body_tags(path, path.parent().unwrap_or(Path::new(".")), 0);
+    if tags > MAX_BODIES {
+        return Err(SceneError::TooManyBodies { path: path.into(), bodies: tags, limit: MAX_BODIES });
+    }
+    if let Some(bodies) = count_bodies(&c_path) {
+        if bodies > MAX_BODIES {
+            take_warnings();
+            return Err(SceneError::TooManyBodies { path: path.into(), bodies, limit: MAX_BODIES });
+        }
+    }
     // SAFETY: c_path is NUL-terminated, the buffer outlives the call and its length is passed.
     let raw = unsafe { ffi::mj_loadXML(c_path.as_ptr(), std::ptr::null(), buffer.as_mut_ptr(), buffer.len() as i32) };
     // SAFETY: MuJoCo NUL-terminates what it writes; the buffer starts zeroed.
@@ -102,6 +114,65 @@ pub fn compile(path: &Path) -> Result<MjModel, SceneError> {
     let model = MjModel::from_buffer(&image).map_err(|e| SceneError::Compile { path: path.into(), message: one_line(&e.to_string()) });
     take_warnings();
     model
+}
+
+/// The most bodies a scene may have (the world body not counted). nudge's scenes have a few
+/// dozen; MuJoCo compiles 1,000 free boxes in about a second and 3,000 in about 12 s on this
+/// project's 2-core machines (BENCHMARKS.md §7), and every propagation steps every body.
+pub const MAX_BODIES: usize = 1000;
+
+/// `<body` tags outside comments in `path` and the files it includes (their paths relative to
+/// the scene's folder `folder`, as MuJoCo resolves them), at most 8 levels deep; unreadable files count
+/// nothing (the parser reports them). A quick upper-bound check before MuJoCo parses the scene.
+fn count_body_tags(path: &Path, folder: &Path, depth: usize) -> usize {
+    let Ok(text) = std::fs::read_to_string(path) else { return 0 };
+    let mut plain = String::with_capacity(text.len());
+    let mut rest = text.as_str();
+    while let Some(i) = rest.find("<!--") {
+        plain.push_str(&rest[..i]);
+        rest = rest[i..].find("-->").map_or("", |j| &rest[i + j + 3..]);
+    }
+    plain.push_str(rest);
+    let mut n = plain.matches("<body").count();
+    if depth < 8 {
+        for piece in plain.split("<include").skip(1) {
+            let attrs = piece.split('>').next().unwrap_or("");
+            let file = attrs.split("file=").nth(1).and_then(|v| {
+                let quote = v.chars().next()?;
+                v[1..].split(quote).next()
+            });
+            if let Some(file) = file {
+                n += count_body_tags(&folder.join(file), folder, depth + 1);
+            }
+            if n > MAX_BODIES {
+                break;
+            }
+        }
+    }
+    n
+}
+
+/// The bodies of the MJCF file (includes and all), from MuJoCo's parser without compiling;
+/// `None` when it does not parse (the compiler then says why).
+fn count_bodies(c_path: &CStr) -> Option<usize> {
+    let mut buffer = vec![0 as std::os::raw::c_char; 1024];
+    // SAFETY: c_path is NUL-terminated; the buffer outlives the call and its length is passed;
+    // the spec is only walked, then deleted once.
+    unsafe {
+        let spec = ffi::mj_parseXML(c_path.as_ptr(), std::ptr::null(), buffer.as_mut_ptr(), buffer.len() as i32);
+        if spec.is_null() {
+            return None;
+        }
+        let mut n = 0usize;
+        let mut element = ffi::mjs_firstElement(spec, ffi::mjtObj::mjOBJ_BODY);
+        while !element.is_null() {
+            n += 1;
+            element = ffi::mjs_nextElement(spec, element);
+        }
+        ffi::mj_deleteSpec(spec);
+        // The world body is an element of the spec too.
+        Some(n.saturating_sub(1))
+    }
 }
 
 /// Read-only views of the compiled model's arrays.
