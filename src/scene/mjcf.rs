@@ -139,7 +139,7 @@ fn count_body_tags(path: &Path, folder: &Path, depth: usize) -> usize {
             let attrs = piece.split('>').next().unwrap_or("");
             let file = attrs.split("file=").nth(1).and_then(|v| {
                 let quote = v.chars().next()?;
-                v[1..].split(quote).next()
+                v[quote.len_utf8()..].split(quote).next()
             });
             if let Some(file) = file {
                 n += count_body_tags(&folder.join(file), folder, depth + 1);
@@ -382,4 +382,32 @@ pub fn box_corners(c: [f64; 3], h: [f64; 3]) -> Vec<[f64; 3]> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn body_tags_are_counted_outside_comments_and_through_includes_without_panicking() {
+        let dir = std::env::temp_dir().join(format!("nudge-body-tags-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("part.xml"), "<mujoco><body/><body/></mujoco>").unwrap();
+        let cases = [
+            ("<mujoco><worldbody><body/><!-- <body/> --><body></body></worldbody></mujoco>", 2),
+            ("<mujoco><worldbody><include file=\"part.xml\"/><include file='part.xml'/></worldbody></mujoco>", 4),
+            // Broken or hostile text: no panic, a count all the same.
+            ("<mujoco><include file=é part.xml\"/><include file=\"missing.xml\"/><include/><include file=", 0),
+            ("<body<!-- unterminated <body", 1),
+        ];
+        for (i, (text, want)) in cases.iter().enumerate() {
+            let path = dir.join(format!("s{i}.xml"));
+            std::fs::write(&path, text).unwrap();
+            assert_eq!(count_body_tags(&path, &dir, 0), *want, "{text}");
+        }
+        // An include cycle ends at the depth bound.
+        std::fs::write(dir.join("cycle.xml"), "<mujoco><body/><include file=\"cycle.xml\"/></mujoco>").unwrap();
+        assert_eq!(count_body_tags(&dir.join("cycle.xml"), &dir, 0), 9);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
