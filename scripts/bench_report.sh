@@ -38,14 +38,15 @@ if [[ -f results/settings/default.jsonl ]]; then
     } >> "$generated"
 fi
 # The obstacle-free evaluation of the shipped models (deterministic: seeded, and MuJoCo is).
-for robot in gripper disk claw; do
+for file in gripper disk claw urdf/spatula; do
+    robot="$(basename "$file")"
     [[ -f "models/$robot/model.json" ]] || continue
     {
         echo "### Obstacle-free evaluation, \`$robot\`"
         echo
-        echo "\`nudge eval-guidance --robot mjcf/robots/$robot.xml --attempts 60 --seed 1 --picture results/fig2a_$robot.svg\`"
+        echo "\`nudge eval-guidance --robot mjcf/robots/$file.xml --attempts 60 --seed 1 --picture results/fig2a_$robot.svg\`"
         echo
-        ./target/release/nudge eval-guidance --robot "mjcf/robots/$robot.xml" --attempts 60 --seed 1 \
+        ./target/release/nudge eval-guidance --robot "mjcf/robots/$file.xml" --attempts 60 --seed 1 \
             --picture "results/fig2a_$robot.svg" 2>/dev/null
         echo
         # The files the figures are of (tests/learned.rs checks them against models/).
@@ -59,7 +60,7 @@ PY
         echo
     } >> "$generated"
     # The quick table tests/eval_guidance.rs compares the shipped models with.
-    ./target/release/nudge eval-guidance --robot "mjcf/robots/$robot.xml" --attempts 6 --seed 1 --json \
+    ./target/release/nudge eval-guidance --robot "mjcf/robots/$file.xml" --attempts 6 --seed 1 --json \
         > "results/eval_quick_$robot.json"
 done
 python3 - "$generated" <<'PY'

@@ -178,7 +178,7 @@ fn every_shipped_model_matches_the_codes_input_layout_and_its_robot() {
     // models/<robot>/model.json must describe the graphs the code feeds (input names and
     // widths, output widths) and be trained for the robot of the scenes that use it: loading
     // checks both, and a query runs each network once at the planner's batch sizes.
-    for (robot, scene) in [("gripper", "scenes/slalom.xml"), ("disk", "scenes/slalom_disk.xml"), ("claw", "scenes/paper/slalom.xml")] {
+    for (robot, scene) in [("gripper", "scenes/slalom.xml"), ("disk", "scenes/slalom_disk.xml"), ("claw", "scenes/paper/slalom.xml"), ("spatula", "scenes/push_urdf.xml")] {
         let loaded = nudge::open_scene(Path::new(scene), &Default::default()).unwrap();
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
         let dir = nudge::guidance::onnx::find_for_robot(&root, &loaded.scene).unwrap_or_else(|| panic!("no shipped model for the robot of {scene}"));
@@ -208,14 +208,14 @@ fn every_shipped_model_matches_the_codes_input_layout_and_its_robot() {
 fn the_committed_evaluation_figures_are_those_of_the_shipped_models() {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
     let benchmarks = std::fs::read_to_string(repo.join("BENCHMARKS.md")).unwrap();
-    for robot in ["gripper", "disk", "claw"] {
+    for (robot, file) in [("gripper", "gripper"), ("disk", "disk"), ("claw", "claw"), ("spatula", "urdf/spatula")] {
         let model: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(repo.join(format!("models/{robot}/model.json"))).unwrap()).unwrap();
         let files = model["files"].as_object().unwrap();
         let mut names: Vec<&String> = files.keys().collect();
         names.sort();
         let line = format!("Models: {}.", names.iter().map(|k| format!("`{k}` {}", &files[k.as_str()]["sha256"].as_str().unwrap()[..16])).collect::<Vec<_>>().join(", "));
         assert!(benchmarks.contains(&line), "BENCHMARKS.md does not name the shipped models/{robot} ({line}): run scripts/bench_report.sh");
-        let out = Command::new(bin()).args(["eval-guidance", "--robot", &format!("mjcf/robots/{robot}.xml"), "--attempts", "6", "--seed", "1", "--json"]).current_dir(repo).output().unwrap();
+        let out = Command::new(bin()).args(["eval-guidance", "--robot", &format!("mjcf/robots/{file}.xml"), "--attempts", "6", "--seed", "1", "--json"]).current_dir(repo).output().unwrap();
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         let now: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).unwrap();
         let committed: Vec<serde_json::Value> = serde_json::from_str(&std::fs::read_to_string(repo.join(format!("results/eval_quick_{robot}.json"))).unwrap()).unwrap();

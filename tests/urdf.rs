@@ -212,10 +212,18 @@ fn package_uris_resolve_through_the_flag_and_the_urdfs_own_package_and_planar_ba
 }
 
 #[test]
-fn push_urdf_plans_with_simple_guidance_and_replays_exactly_in_mujocos_python_bindings() {
-    let t = TempDir::with_scenes("urdf-plan");
-    let o = nudge(&t, &["plan", "scenes/push_urdf.xml", "--guidance", "simple", "--seed", "1", "--quiet", "--out", "plan.json"]);
-    assert_eq!(o.code, 0, "{o:?}");
+fn push_urdf_plans_with_simple_and_learned_guidance_and_replays_exactly_in_mujocos_python_bindings() {
+    for (guidance, threads) in [("simple", "1"), ("learned", "2")] {
+        push_urdf_plan_replays_in_the_bindings(guidance, threads);
+    }
+}
+
+fn push_urdf_plan_replays_in_the_bindings(guidance: &str, threads: &str) {
+    let t = TempDir::with_scenes(&format!("urdf-plan-{guidance}"));
+    let o = nudge(&t, &["plan", "scenes/push_urdf.xml", "--guidance", guidance, "--threads", threads, "--seed", "1", "--quiet", "--out", "plan.json"]);
+    assert_eq!(o.code, 0, "{guidance}: {o:?}");
+    let plan: Value = serde_json::from_str(&std::fs::read_to_string(t.join("plan.json")).unwrap()).unwrap();
+    assert_eq!(plan["guidance"], guidance);
     let script = r#"
 import json, sys, os, mujoco, numpy as np
 path = sys.argv[1]

@@ -200,7 +200,7 @@ class EndToEnd(unittest.TestCase):
         # a data file inside the checkout is named relative to it, one outside as given
         self.assertEqual(pipeline._repo_relative(os.path.join(REPO, "data", "x.npz")), os.path.join("data", "x.npz"))
         self.assertEqual(pipeline._repo_relative("/elsewhere/x.npz"), "x.npz")
-        for folder in ("models/gripper", "models/disk", "models/claw", "tests/fixtures/model_tiny"):
+        for folder in ("models/gripper", "models/disk", "models/claw", "models/spatula", "tests/fixtures/model_tiny"):
             with open(os.path.join(REPO, folder, "model.json")) as fh:
                 self.assertFalse(os.path.isabs(json.load(fh)["data"]["path"]), folder)
         for name, err in model["onnx_check"]["max_error"].items():
