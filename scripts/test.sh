@@ -4,6 +4,17 @@
 # Exit code 0 only if all pass.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# tests/slurm.rs starts a local Slurm cluster (scripts/slurm/local_cluster.sh) and stops it
+# itself; should the test process be killed, this stops what it left (unless another live test
+# process holds the cluster's lock), so nothing keeps running.
+stop_test_cluster() {
+    local base holder
+    base="${TMPDIR:-/tmp}/nudge-slurm-test-$(id -u)"
+    holder="$(cat "$base.lock/pid" 2> /dev/null || true)"
+    if [[ -n "$holder" ]] && kill -0 "$holder" 2> /dev/null; then return 0; fi
+    NUDGE_SLURM_DIR="$base" scripts/slurm/local_cluster.sh stop > /dev/null 2>&1 || true
+}
+trap stop_test_cluster EXIT
 scripts/setup.sh
 cargo build --release --locked
 .venv/bin/python train/test_pipeline.py

@@ -21,6 +21,8 @@ pub enum Error {
     File(#[from] crate::files::FileError),
     #[error(transparent)]
     Robot(#[from] crate::robot::RobotError),
+    #[error(transparent)]
+    Shard(#[from] crate::shard::ShardError),
     /// Valid syntax, invalid meaning (a flag value, an action string, a config entry).
     #[error("{0}")]
     Usage(String),

@@ -16,6 +16,7 @@ pub mod planner;
 pub mod render;
 pub mod robot;
 pub mod scene;
+pub mod shard;
 
 pub use error::Error;
 

@@ -252,6 +252,46 @@ fn two_shards_merged_give_the_same_records_and_summary() {
     assert_eq!(summary_without_timing(&report(&[&a, &b], &t.join("report"))), summary_without_timing(&r.summary));
 }
 
+/// `nudge ARGS` with these Slurm array variables (and no others), one process at a time.
+fn nudge_in_array(args: &[String], vars: &[(&str, &str)]) -> Out {
+    let _guard = one_at_a_time();
+    let mut c = Command::new(env!("CARGO_BIN_EXE_nudge"));
+    for name in nudge::shard::SLURM_VARIABLES {
+        c.env_remove(name);
+    }
+    output(c.args(args).envs(vars.iter().copied()).current_dir(repo()).output().expect("run nudge"), args)
+}
+
+#[test]
+fn a_slurm_array_task_takes_its_shard_from_the_environment_and_the_flag_wins() {
+    let r = reference();
+    let t = TempDir::new("slurm-env");
+    // Task 2 of --array=1-2 (an array starting at 1).
+    let task2 = [("SLURM_ARRAY_TASK_ID", "2"), ("SLURM_ARRAY_TASK_COUNT", "2"), ("SLURM_ARRAY_TASK_MIN", "1"), ("SLURM_ARRAY_TASK_MAX", "2"), ("SLURM_ARRAY_TASK_STEP", "1")];
+    // Trial i of the study's order (configuration-major) is in shard 2/2 when i is odd: here, the odd trials.
+    let shard = |k: u64| -> Vec<Value> { r.records.iter().filter(|x| x["trial"].as_u64().unwrap() % 2 == k).cloned().collect() };
+    let (env_file, flag_file) = (t.join("env.jsonl"), t.join("flag.jsonl"));
+    let out = nudge_in_array(&run_args(&env_file, TRIALS, 2, &[]), &task2);
+    assert_eq!(out.code, 0, "{out:?}");
+    assert!(out.stderr.contains("nudge: shard 2/2 from SLURM_ARRAY_TASK_ID=2 (array 1-2): 4 trials to run"), "{out:?}");
+    assert_eq!(records(&env_file), shard(1));
+    let out = nudge_in_array(&run_args(&flag_file, TRIALS, 2, &["--shard", "1/2"]), &task2);
+    assert_eq!(out.code, 0, "{out:?}");
+    assert!(out.stderr.contains("nudge: shard 1/2 from --shard: 4 trials to run"), "the flag wins: {out:?}");
+    assert_eq!(records(&flag_file), shard(0));
+    // A half-set or malformed environment: exit 2, one line naming the variable, no records.
+    let bad = t.join("bad.jsonl");
+    for (vars, needle) in [
+        (&task2[..1], "SLURM_ARRAY_TASK_COUNT is not set but SLURM_ARRAY_TASK_ID is"),
+        (&task2[1..], "SLURM_ARRAY_TASK_ID is not set but SLURM_ARRAY_TASK_COUNT is"),
+        (&[("SLURM_ARRAY_TASK_ID", "2"), ("SLURM_ARRAY_TASK_COUNT", "two"), ("SLURM_ARRAY_TASK_MIN", "1")][..], "SLURM_ARRAY_TASK_COUNT='two'"),
+    ] {
+        let out = nudge_in_array(&run_args(&bad, TRIALS, 1, &[]), vars);
+        assert_bad_input(&out, &[needle], needle);
+        assert!(!bad.exists(), "{needle}: no records for bad input");
+    }
+}
+
 #[test]
 fn ctrl_c_keeps_the_finished_trials_and_resume_reruns_the_interrupted_ones() {
     let r = reference();

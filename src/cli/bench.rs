@@ -75,7 +75,9 @@ pub struct RunArgs {
     /// Worker threads (default: all cores). Records do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Run only shard K of N (K in 1..=N) of the trials, to split a study over machines.
+    /// Run only shard K of N (K in 1..=N) of the trials (trial i of the study's order when
+    /// i % N == K - 1), to split a study over machines. Without it, a Slurm array task takes
+    /// its shard from SLURM_ARRAY_TASK_ID, _MIN, _STEP and _COUNT; the flag always wins.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
     /// The records file (JSON lines); must not exist unless --resume.
@@ -113,16 +115,6 @@ pub fn run(args: BenchArgs) -> Result<Outcome, nudge::Error> {
 
 fn usage(m: impl Into<String>) -> nudge::Error {
     nudge::Error::Usage(m.into())
-}
-
-fn parse_shard(text: &str) -> Result<(usize, usize), nudge::Error> {
-    let bad = || usage(format!("--shard '{text}': expected K/N with 1 <= K <= N"));
-    let (k, n) = text.split_once('/').ok_or_else(bad)?;
-    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
-    if k == 0 || n == 0 || k > n {
-        return Err(bad());
-    }
-    Ok((k - 1, n))
 }
 
 /// The trials an existing records file holds, for `--resume`: finished trials are skipped,
@@ -182,7 +174,9 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
     super::plan::planner_params(None, None, &args.params, budget)?;
     let overrides = args.physics.overrides()?;
     let settings = args.physics.settings()?;
-    let shard = args.shard.as_deref().map(parse_shard).transpose()?.unwrap_or((0, 1));
+    // --shard, else the Slurm array task this process is (nudge::shard has the precedence).
+    let choice = nudge::shard::from_environment(args.shard.as_deref())?;
+    let shard = (choice.shard.index, choice.shard.count);
     if !matches!(RecordFormat::of(&args.records), Ok(RecordFormat::JsonLines)) {
         return Err(usage(format!("--records {}: the records file must be JSON lines (.jsonl)", args.records.display())));
     }
@@ -253,6 +247,10 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         }
         n
     };
+    if choice.source != nudge::shard::ShardSource::Whole {
+        // After every check, so that bad input still gets exactly one line.
+        eprintln!("nudge: {choice}: {total_here} trials to run");
+    }
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();

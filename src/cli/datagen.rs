@@ -1,5 +1,5 @@
 use super::Outcome;
-use clap::Args;
+use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use nudge::datagen::{self, DatagenSettings, Ranges};
 use std::path::PathBuf;
@@ -7,10 +7,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 #[derive(Args, Debug)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct DatagenArgs {
+    #[command(subcommand)]
+    pub command: Option<DatagenCommand>,
     /// The robot's MJCF include (e.g. mjcf/robots/gripper.xml).
-    #[arg(long)]
-    pub robot: PathBuf,
+    #[arg(long, required = true)]
+    pub robot: Option<PathBuf>,
     /// The actuators include (default: NAME.actuators.xml beside the robot if it exists, else
     /// robot_actuators.xml beside table.xml).
     #[arg(long)]
@@ -32,25 +35,56 @@ pub struct DatagenArgs {
     /// Object floor frictions, LO,HI, drawn log-uniformly (default 0.05,1).
     #[arg(long, value_name = "LO,HI")]
     pub friction_range: Option<String>,
+    /// Make only shard K of N (K in 1..=N): a contiguous range of the tasks (of --chunk samples
+    /// each), to split a job over machines; `nudge datagen merge` joins the shards into the file
+    /// one run writes. Without it, a Slurm array task takes its shard from
+    /// SLURM_ARRAY_TASK_ID, _MIN, _STEP and _COUNT; the flag always wins.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
     /// Output file (.npz).
-    #[arg(long)]
-    pub out: PathBuf,
+    #[arg(long, required = true)]
+    pub out: Option<PathBuf>,
     #[arg(long, short)]
     pub quiet: bool,
 }
 
+#[derive(Subcommand, Debug)]
+pub enum DatagenCommand {
+    /// Join the shards of one datagen job (every K of --shard K/N once, any order) into the
+    /// file one run with the same settings writes, byte for byte.
+    Merge(MergeArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// The shard files (.npz).
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// The merged file (.npz).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
 pub fn run(args: DatagenArgs) -> Result<Outcome, nudge::Error> {
+    if let Some(DatagenCommand::Merge(m)) = args.command {
+        return merge(m);
+    }
+    let (Some(robot), Some(out)) = (args.robot.clone(), args.out.clone()) else {
+        return Err(nudge::Error::Usage("datagen needs --robot and --out".into()));
+    };
     if args.samples == 0 || args.chunk == 0 {
         return Err(nudge::Error::Usage("--samples and --chunk must be at least 1".into()));
     }
     if args.samples > nudge::datagen::MAX_SAMPLES {
         return Err(nudge::Error::Usage(format!("--samples {}: at most {} (the data is held in memory before it is written)", args.samples, nudge::datagen::MAX_SAMPLES)));
     }
-    let mut inputs: Vec<(&std::path::Path, &'static str)> = vec![(&args.robot, "robot")];
+    let mut inputs: Vec<(&std::path::Path, &'static str)> = vec![(&robot, "robot")];
     if let Some(a) = &args.actuators {
         inputs.push((a, "actuators file"));
     }
-    nudge::files::check_output(&args.out, &inputs)?;
+    nudge::files::check_output(&out, &inputs)?;
+    // --shard, else the Slurm array task this process is (nudge::shard has the precedence).
+    let choice = nudge::shard::from_environment(args.shard.as_deref())?;
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
     let mut ranges = Ranges::default();
     if let Some(text) = &args.mass_range {
@@ -59,18 +93,22 @@ pub fn run(args: DatagenArgs) -> Result<Outcome, nudge::Error> {
     if let Some(text) = &args.friction_range {
         ranges.friction = positive_range("--friction-range", text)?;
     }
-    let settings = DatagenSettings { robot: args.robot.clone(), actuators: args.actuators.clone(), samples: args.samples, seed: args.seed, threads, chunk: args.chunk, ranges };
+    let settings = DatagenSettings { robot, actuators: args.actuators.clone(), samples: args.samples, seed: args.seed, threads, chunk: args.chunk, ranges, shard: choice.shard };
+    if choice.source != nudge::shard::ShardSource::Whole {
+        let (total, tasks) = settings.tasks();
+        eprintln!("nudge: {choice}: tasks {}..{} of {total} ({} samples)", tasks.start, tasks.end, settings.shard_samples());
+    }
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();
         let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
     }
     let bar = (!args.quiet).then(|| {
-        let b = ProgressBar::new(args.samples as u64);
+        let b = ProgressBar::new(settings.shard_samples() as u64);
         b.set_style(ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} samples ({per_sec}, eta {eta})").expect("valid").progress_chars("=> "));
         b
     });
-    let report = datagen::generate(&settings, &args.out, &stop, &|n| {
+    let report = datagen::generate(&settings, &out, &stop, &|n| {
         if let Some(b) = &bar {
             b.set_position(n as u64);
         }
@@ -78,8 +116,16 @@ pub fn run(args: DatagenArgs) -> Result<Outcome, nudge::Error> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    eprintln!("wrote {} ({} samples, {} valid{})", args.out.display(), report.samples, report.valid, if report.interrupted { ", interrupted: the tasks finished before Ctrl-C" } else { "" });
+    eprintln!("wrote {} ({} samples, {} valid{})", out.display(), report.samples, report.valid, if report.interrupted { ", interrupted: the tasks finished before Ctrl-C" } else { "" });
     Ok(if report.interrupted { Outcome::Failure("interrupted".into()) } else { Outcome::Success })
+}
+
+fn merge(args: MergeArgs) -> Result<Outcome, nudge::Error> {
+    let inputs: Vec<(&std::path::Path, &'static str)> = args.inputs.iter().map(|p| (p.as_path(), "shard")).collect();
+    nudge::files::check_output(&args.out, &inputs)?;
+    let report = datagen::merge(&args.inputs, &args.out)?;
+    eprintln!("wrote {} ({} samples, {} valid, from {} shards)", args.out.display(), report.samples, report.valid, report.shards);
+    Ok(Outcome::Success)
 }
 
 /// `LO,HI` with 0 < LO <= HI, both finite (log-uniform ranges).

@@ -15,12 +15,18 @@
 //!
 //! Samples come in tasks of `chunk` samples that share one object (one compiled model); task k
 //! draws from ChaCha8(seed) on stream k, so the file depends on the seed, not on the threads.
+//!
+//! **Shards.** With a [`Shard`] other than the whole job, a run makes only a contiguous range
+//! of tasks ([`Shard::range`] of the task count) and records the shard in its `meta`
+//! (`"shard": {"index", "count", "tasks": [first, end), "total_tasks"}`); [`merge`] joins the
+//! shards of one job into the file one run would have written, byte for byte.
 
 pub mod npz;
 
 use crate::geometry::{wrap_angle, Pose2};
 use crate::guidance::simple::standard_normal;
 use crate::physics::{Action, Contact, MujocoPropagator, PropagationSettings, Propagator};
+use crate::shard::Shard;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -64,6 +70,9 @@ pub enum DatagenError {
     Scene(#[from] crate::scene::SceneError),
     #[error("{path}: cannot write the data: {source}")]
     Write { path: PathBuf, source: std::io::Error },
+    /// A file `datagen merge` cannot join: not a nudge data shard, or not of the same job.
+    #[error("{path}: {message}")]
+    Merge { path: PathBuf, message: String },
 }
 
 pub struct DatagenSettings {
@@ -75,6 +84,23 @@ pub struct DatagenSettings {
     pub threads: usize,
     pub chunk: usize,
     pub ranges: Ranges,
+    /// The part of the tasks to make ([`Shard::WHOLE`] for all of them).
+    pub shard: Shard,
+}
+
+impl DatagenSettings {
+    /// The tasks of the whole job, and the range of them this shard makes.
+    pub fn tasks(&self) -> (usize, std::ops::Range<usize>) {
+        let tasks = self.samples.div_ceil(self.chunk.max(1));
+        (tasks, self.shard.range(tasks))
+    }
+
+    /// The samples this shard asks for (every sample of its tasks).
+    pub fn shard_samples(&self) -> usize {
+        let chunk = self.chunk.max(1);
+        let (_, range) = self.tasks();
+        (range.end * chunk).min(self.samples) - (range.start * chunk).min(self.samples)
+    }
 }
 
 /// One task's rows.
@@ -291,7 +317,8 @@ pub fn generate(settings: &DatagenSettings, out: &Path, stop: &AtomicBool, on_pr
     let parts = WorldParts::for_robot(&settings.robot, settings.actuators.as_deref())?;
     let robot = parts.robot.clone();
     let chunk = settings.chunk.max(1);
-    let tasks = settings.samples.div_ceil(chunk);
+    let (total_tasks, range) = settings.tasks();
+    let tasks = range.len();
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<Rows>>> = Mutex::new((0..tasks).map(|_| None).collect());
@@ -303,14 +330,16 @@ pub fn generate(settings: &DatagenSettings, out: &Path, stop: &AtomicBool, on_pr
                 if stop.load(Ordering::Relaxed) || first_error.lock().expect("lock").is_some() {
                     break;
                 }
-                let k = next.fetch_add(1, Ordering::Relaxed);
-                if k >= tasks {
+                let j = next.fetch_add(1, Ordering::Relaxed);
+                if j >= tasks {
                     break;
                 }
+                // Task k of the whole job: its stream and its size do not depend on the shard.
+                let k = range.start + j;
                 let count = chunk.min(settings.samples - k * chunk);
                 match run_task(settings, &parts, k, count) {
                     Ok((rows, sig)) => {
-                        results.lock().expect("lock")[k] = Some(rows);
+                        results.lock().expect("lock")[j] = Some(rows);
                         *signature.lock().expect("lock") = sig;
                         on_progress(done.fetch_add(count, Ordering::Relaxed) + count);
                     }
@@ -344,7 +373,7 @@ pub fn generate(settings: &DatagenSettings, out: &Path, stop: &AtomicBool, on_pr
         }
     }
     let n = all.valid.len();
-    let meta = serde_json::json!({
+    let mut meta = serde_json::json!({
         "format": "nudge-data/1",
         "robot": settings.robot.display().to_string(),
         "robot_name": robot.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
@@ -360,6 +389,15 @@ pub fn generate(settings: &DatagenSettings, out: &Path, stop: &AtomicBool, on_pr
         "nudge_version": env!("CARGO_PKG_VERSION"),
         "frames": "x_r, u (velocity) and dx_o are in the object's initial body frame",
     });
+    if !settings.shard.is_whole() {
+        // Only shards carry it (a whole run's file is as it always was); `merge` removes it.
+        meta["shard"] = serde_json::json!({
+            "index": settings.shard.index + 1,
+            "count": settings.shard.count,
+            "tasks": [range.start, range.end],
+            "total_tasks": total_tasks,
+        });
+    }
     let arrays = [
         npz::Array::f64("x_r", &[n, 3], &all.x_r),
         npz::Array::f64("nu", &[n, 4], &all.nu),
@@ -368,12 +406,156 @@ pub fn generate(settings: &DatagenSettings, out: &Path, stop: &AtomicBool, on_pr
         npz::Array::bool("valid", &all.valid),
         npz::Array::string("meta", &meta.to_string()),
     ];
+    write_npz(out, &arrays)?;
+    Ok(DatagenReport { samples: n, valid: all.valid.iter().filter(|v| **v).count(), interrupted })
+}
+
+/// Writes the arrays to `out` through a `.npz.partial` file renamed into place.
+fn write_npz(out: &Path, arrays: &[npz::Array]) -> Result<(), DatagenError> {
     let werr = |source| DatagenError::Write { path: out.to_path_buf(), source };
     let tmp = out.with_extension("npz.partial");
     let file = std::fs::File::create(&tmp).map_err(werr)?;
-    npz::write(std::io::BufWriter::new(file), &arrays).map_err(werr)?;
-    std::fs::rename(&tmp, out).map_err(werr)?;
-    Ok(DatagenReport { samples: n, valid: all.valid.iter().filter(|v| **v).count(), interrupted })
+    let mut w = std::io::BufWriter::new(file);
+    npz::write(&mut w, arrays).map_err(werr)?;
+    std::io::Write::flush(&mut w).map_err(werr)?;
+    drop(w);
+    std::fs::rename(&tmp, out).map_err(werr)
+}
+
+/// The arrays of a data file, in the order `generate` writes them, with their row widths
+/// (0 for the 1-d `valid`).
+const COLUMNS: [(&str, &str, usize); 5] = [("x_r", "<f8", 3), ("nu", "<f8", 4), ("u", "<f8", 4), ("dx_o", "<f8", 3), ("valid", "|b1", 0)];
+
+/// The largest data file `merge` reads (the most samples, `MAX_SAMPLES`, take about 2 GB).
+const MAX_DATA_FILE: u64 = 4 << 30;
+
+/// One shard read back: its arrays (the five columns, then `meta`), rows, meta and shard.
+struct ShardFile {
+    path: PathBuf,
+    arrays: Vec<npz::Array>,
+    rows: usize,
+    meta: serde_json::Map<String, serde_json::Value>,
+    index: usize,
+    count: usize,
+    tasks: [usize; 2],
+    total_tasks: usize,
+}
+
+fn read_shard(path: &Path) -> Result<ShardFile, DatagenError> {
+    let bad = |message: String| DatagenError::Merge { path: path.to_path_buf(), message };
+    let bytes = crate::files::read_bytes(path, "data shard", MAX_DATA_FILE).map_err(|e| bad(e.to_string().trim_start_matches(&format!("{}: ", path.display())).to_string()))?;
+    let arrays = npz::read(&bytes).map_err(|m| bad(format!("not a nudge data file: {m}")))?;
+    let names: Vec<&str> = arrays.iter().map(|a| a.name.as_str()).collect();
+    let want: Vec<&str> = COLUMNS.iter().map(|c| c.0).chain(["meta"]).collect();
+    if names != want {
+        return Err(bad(format!("not a nudge data file: arrays {names:?}, expected {want:?}")));
+    }
+    let rows = arrays[4].shape.first().copied().unwrap_or(0);
+    for (a, (name, descr, width)) in arrays.iter().zip(COLUMNS) {
+        let shape: Vec<usize> = if width == 0 { vec![rows] } else { vec![rows, width] };
+        if a.descr != descr || a.shape != shape {
+            return Err(bad(format!("array {name}: dtype {} shape {:?}, expected {descr} {shape:?}", a.descr, a.shape)));
+        }
+    }
+    let text = arrays[5].text().map_err(|m| bad(format!("array meta: {m}")))?;
+    let meta: serde_json::Map<String, serde_json::Value> = serde_json::from_str(&text).map_err(|e| bad(format!("array meta is not a JSON object: {e}")))?;
+    if meta.get("format").and_then(|v| v.as_str()) != Some("nudge-data/1") {
+        return Err(bad("meta: not a nudge-data/1 file".into()));
+    }
+    if meta.get("interrupted") != Some(&serde_json::Value::Bool(false)) {
+        return Err(bad("an interrupted shard (Ctrl-C): make it again before merging".into()));
+    }
+    if meta.get("samples").and_then(|v| v.as_u64()) != Some(rows as u64) {
+        return Err(bad(format!("meta: samples is {}, the arrays have {rows} rows", meta.get("samples").map(|v| v.to_string()).unwrap_or_else(|| "missing".into()))));
+    }
+    let Some(shard) = meta.get("shard") else {
+        return Err(bad("not a shard (written without --shard or a Slurm array): nothing to merge".into()));
+    };
+    let field = |name: &str| -> Result<usize, DatagenError> {
+        shard.get(name).and_then(|v| v.as_u64()).and_then(|v| usize::try_from(v).ok()).ok_or_else(|| bad(format!("meta: shard.{name} is missing or not a count")))
+    };
+    let (index, count, total_tasks) = (field("index")?, field("count")?, field("total_tasks")?);
+    let tasks = match shard.get("tasks").and_then(|v| v.as_array()).map(|t| t.iter().map(|v| v.as_u64().and_then(|v| usize::try_from(v).ok())).collect::<Option<Vec<usize>>>()) {
+        Some(Some(t)) if t.len() == 2 => [t[0], t[1]],
+        _ => return Err(bad("meta: shard.tasks is not [first, end)".into())),
+    };
+    if index == 0 || index > count {
+        return Err(bad(format!("meta: shard {index}/{count}")));
+    }
+    Ok(ShardFile { path: path.to_path_buf(), arrays, rows, meta, index, count, tasks, total_tasks })
+}
+
+/// What `merge` wrote.
+pub struct MergeReport {
+    pub shards: usize,
+    pub samples: usize,
+    pub valid: usize,
+}
+
+/// Joins the shards of one datagen job (files written with `--shard K/N` or from a Slurm
+/// array, every K of 1..=N once, any order) into `out`: the file one run with the same
+/// settings writes, byte for byte (rows in task order, `meta` without `shard`).
+///
+/// # Errors
+/// [`DatagenError::Merge`] naming the file: not a nudge data shard, interrupted, of another
+/// job (any setting in `meta` differs, or the shard count), a shard given twice or missing;
+/// [`DatagenError::Write`] for the output.
+pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, DatagenError> {
+    let Some(first) = inputs.first() else {
+        return Err(DatagenError::Merge { path: out.to_path_buf(), message: "no shards to merge".into() });
+    };
+    let mut shards: Vec<ShardFile> = Vec::with_capacity(inputs.len());
+    for path in inputs {
+        let s = read_shard(path)?;
+        let bad = |message: String| DatagenError::Merge { path: path.clone(), message };
+        if let Some(f) = shards.first() {
+            if (s.count, s.total_tasks) != (f.count, f.total_tasks) {
+                return Err(bad(format!("shard {}/{} of {} tasks, but {} is shard {}/{} of {} tasks: not the same job", s.index, s.count, s.total_tasks, f.path.display(), f.index, f.count, f.total_tasks)));
+            }
+            // Every setting but the shard's own share must agree (an empty shard has no signature).
+            let differs = f.meta.keys().chain(s.meta.keys()).find(|k| {
+                !matches!(k.as_str(), "shard" | "samples") && !(k.as_str() == "robot_signature" && (f.rows == 0 || s.rows == 0)) && f.meta.get(*k) != s.meta.get(*k)
+            });
+            if let Some(k) = differs {
+                let show = |m: &serde_json::Map<String, serde_json::Value>| m.get(k).map(|v| v.to_string()).unwrap_or_else(|| "missing".into());
+                return Err(bad(format!("meta {k} is {}, but {} in {}: not the same job", show(&s.meta), show(&f.meta), f.path.display())));
+            }
+        }
+        if let Some(twin) = shards.iter().find(|o| o.index == s.index) {
+            return Err(bad(format!("shard {}/{} is given twice (also {})", s.index, s.count, twin.path.display())));
+        }
+        let want = Shard { index: s.index - 1, count: s.count }.range(s.total_tasks);
+        if s.tasks != [want.start, want.end] {
+            return Err(bad(format!("meta: shard {}/{} holds tasks {:?}, expected [{}, {})", s.index, s.count, s.tasks, want.start, want.end)));
+        }
+        shards.push(s);
+    }
+    let count = shards[0].count;
+    if let Some(missing) = (1..=count).find(|k| !shards.iter().any(|s| s.index == *k)) {
+        return Err(DatagenError::Merge { path: first.clone(), message: format!("shard {missing}/{count} is missing ({} of {count} shards given)", shards.len()) });
+    }
+    shards.sort_by_key(|s| s.index);
+    let rows: usize = shards.iter().map(|s| s.rows).sum();
+    let mut meta = shards[0].meta.clone();
+    meta.remove("shard");
+    meta.insert("samples".into(), rows.into());
+    if let Some(sig) = shards.iter().find(|s| s.rows > 0).and_then(|s| s.meta.get("robot_signature")) {
+        meta.insert("robot_signature".into(), sig.clone());
+    }
+    let mut arrays: Vec<npz::Array> = COLUMNS
+        .iter()
+        .enumerate()
+        .map(|(i, (name, descr, width))| npz::Array {
+            name: name.to_string(),
+            descr: descr.to_string(),
+            shape: if *width == 0 { vec![rows] } else { vec![rows, *width] },
+            data: shards.iter().flat_map(|s| s.arrays[i].data.iter().copied()).collect(),
+        })
+        .collect();
+    let valid = arrays[4].data.iter().filter(|b| **b != 0).count();
+    arrays.push(npz::Array::string("meta", &serde_json::Value::Object(meta).to_string()));
+    write_npz(out, &arrays)?;
+    Ok(MergeReport { shards: shards.len(), samples: rows, valid })
 }
 
 #[cfg(test)]

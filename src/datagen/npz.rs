@@ -1,5 +1,6 @@
 //! A minimal writer of NumPy `.npz` files (a zip of `.npy` arrays, stored uncompressed), so
-//! the training side reads the data with `numpy.load` and nothing else.
+//! the training side reads the data with `numpy.load` and nothing else, and a reader of the
+//! files it writes (for `datagen merge`).
 
 use std::io::Write;
 
@@ -23,6 +24,18 @@ impl Array {
     pub fn string(name: &str, text: &str) -> Array {
         let chars: Vec<char> = text.chars().collect();
         Array { name: name.into(), descr: format!("<U{}", chars.len().max(1)), shape: vec![], data: if chars.is_empty() { vec![0; 4] } else { chars.iter().flat_map(|c| (*c as u32).to_le_bytes()).collect() } }
+    }
+
+    /// The text of a 0-d unicode array ([`Array::string`]); NumPy drops trailing NULs.
+    ///
+    /// # Errors
+    /// Not a `<U` array, or a code point that is not a character.
+    pub fn text(&self) -> Result<String, String> {
+        if !self.descr.starts_with("<U") || self.data.len() % 4 != 0 {
+            return Err(format!("dtype {}, expected a unicode string", self.descr));
+        }
+        let chars: Option<String> = self.data.chunks_exact(4).map(|c| char::from_u32(u32::from_le_bytes([c[0], c[1], c[2], c[3]]))).collect();
+        Ok(chars.ok_or("not UTF-32 text")?.trim_end_matches('\0').to_string())
     }
 
     fn npy(&self) -> Vec<u8> {
@@ -117,6 +130,70 @@ pub fn write(mut w: impl Write, arrays: &[Array]) -> std::io::Result<()> {
     w.write_all(&end)
 }
 
+/// Reads an `.npz` as [`write`] writes it: stored (uncompressed) members, each an `.npy` of
+/// format version 1.0 in C order; the CRC of every member is checked.
+///
+/// # Errors
+/// A message saying what is wrong (truncated, compressed, a bad CRC, an unknown header).
+pub fn read(bytes: &[u8]) -> Result<Vec<Array>, String> {
+    let u16_at = |at: usize| bytes.get(at..at + 2).map(|b| u16::from_le_bytes([b[0], b[1]]) as usize).ok_or("truncated");
+    let u32_at = |at: usize| bytes.get(at..at + 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])).ok_or("truncated");
+    let mut arrays = Vec::new();
+    let mut at = 0;
+    loop {
+        let signature = u32_at(at)?;
+        if signature == 0x0201_4b50 || signature == 0x0605_4b50 {
+            break; // the central directory: every member has been read
+        }
+        if signature != 0x0403_4b50 {
+            return Err(format!("no zip member at byte {at}"));
+        }
+        if u16_at(at + 8)? != 0 {
+            return Err("a compressed member (nudge writes them stored)".into());
+        }
+        let (crc, size) = (u32_at(at + 14)?, u32_at(at + 18)? as usize);
+        let (name_len, extra_len) = (u16_at(at + 26)?, u16_at(at + 28)?);
+        let name_at = at + 30;
+        let name = std::str::from_utf8(bytes.get(name_at..name_at + name_len).ok_or("truncated")?).map_err(|_| "a member name that is not UTF-8")?;
+        let body_at = name_at + name_len + extra_len;
+        let body = bytes.get(body_at..body_at + size).ok_or("truncated")?;
+        if crc32(body) != crc {
+            return Err(format!("{name}: CRC mismatch (a damaged file)"));
+        }
+        let name = name.strip_suffix(".npy").ok_or_else(|| format!("member {name} is not an .npy"))?;
+        arrays.push(parse_npy(name, body).map_err(|m| format!("{name}.npy: {m}"))?);
+        at = body_at + size;
+    }
+    Ok(arrays)
+}
+
+fn parse_npy(name: &str, body: &[u8]) -> Result<Array, String> {
+    if body.len() < 10 || &body[..8] != b"\x93NUMPY\x01\x00" {
+        return Err("not an .npy of version 1.0".into());
+    }
+    let header_len = u16::from_le_bytes([body[8], body[9]]) as usize;
+    let header = std::str::from_utf8(body.get(10..10 + header_len).ok_or("truncated header")?).map_err(|_| "a header that is not text")?;
+    let after = |key: &str| header.split_once(key).map(|(_, rest)| rest).ok_or_else(|| format!("no {key} in the header"));
+    let descr = after("'descr': '")?.split_once('\'').ok_or("a bad descr")?.0.to_string();
+    if !after("'fortran_order': ")?.starts_with("False") {
+        return Err("Fortran order".into());
+    }
+    let shape_text = after("'shape': (")?.split_once(')').ok_or("a bad shape")?.0;
+    let shape = shape_text.split(',').map(str::trim).filter(|s| !s.is_empty()).map(|s| s.parse::<usize>().map_err(|_| format!("a bad shape ({shape_text})"))).collect::<Result<Vec<_>, _>>()?;
+    let item = match descr.as_str() {
+        "<f8" => 8,
+        "|b1" => 1,
+        d if d.starts_with("<U") => 4 * d[2..].parse::<usize>().map_err(|_| format!("dtype {d}"))?,
+        d => return Err(format!("dtype {d}")),
+    };
+    let data = body[10 + header_len..].to_vec();
+    let want = shape.iter().try_fold(item, |n, s| n.checked_mul(*s)).ok_or("a shape too large")?;
+    if data.len() != want {
+        return Err(format!("{} data bytes, the shape {shape:?} of {descr} needs {want}", data.len()));
+    }
+    Ok(Array { name: name.to_string(), descr, shape, data })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,5 +209,26 @@ mod tests {
         let b = a.npy();
         assert_eq!((b.len() - 48) % 64, 0);
         assert_eq!(&b[..6], b"\x93NUMPY");
+    }
+
+    #[test]
+    fn what_write_writes_read_reads_back() {
+        let arrays = [Array::f64("x", &[2, 3], &[1.0, -2.5, 3.0, 0.0, 1e-300, 7.0]), Array::f64("e", &[0, 3], &[]), Array::bool("v", &[true, false]), Array::string("meta", "{\"a\": \"é\"}")];
+        let mut bytes = Vec::new();
+        write(&mut bytes, &arrays).unwrap();
+        let back = read(&bytes).unwrap();
+        assert_eq!(back.len(), arrays.len());
+        for (a, b) in arrays.iter().zip(&back) {
+            assert_eq!((&a.name, &a.descr, &a.shape, &a.data), (&b.name, &b.descr, &b.shape, &b.data));
+        }
+        assert_eq!(back[3].text().unwrap(), "{\"a\": \"é\"}");
+        let mut again = Vec::new();
+        write(&mut again, &back).unwrap();
+        assert_eq!(again, bytes);
+        // A flipped data byte fails the CRC; a cut file is truncated.
+        let mut bad = bytes.clone();
+        bad[200] ^= 1;
+        assert!(read(&bad).err().unwrap_or_default().contains("CRC"));
+        assert!(read(&bytes[..bytes.len() / 2]).is_err());
     }
 }
