@@ -1,6 +1,7 @@
 //! `nudge bench` end to end on `scenes/push_one.xml` with tiny budgets (40 iterations, no time
 //! cap, simple guidance, so no model is needed): records do not depend on the thread count,
-//! `--resume` and `--shard` + `merge` give the same records and summary as one run, Ctrl-C
+//! `--resume` and `--shard` + `merge` give the same records and summary as one run, a Slurm
+//! array task takes its shard from the array variables unless `--shard` is given, Ctrl-C
 //! keeps the finished trials and `--resume` re-runs the interrupted ones, the OMPL log parses,
 //! the study's scripts (`records_diff.py`, `study_step_cap.py`) read real records, and bad
 //! input exits 2 with one line naming what is wrong.
