@@ -74,7 +74,8 @@ fn shards_merged_are_the_one_run_file_byte_for_byte() {
     // array (1-based here; the flag wins over the array variables).
     let array = |id: &'static str| vec![("SLURM_ARRAY_TASK_ID", id), ("SLURM_ARRAY_TASK_COUNT", "5"), ("SLURM_ARRAY_TASK_MIN", "1"), ("SLURM_ARRAY_TASK_MAX", "5"), ("SLURM_ARRAY_TASK_STEP", "1")];
     let shards: Vec<std::path::PathBuf> = (1..=5).map(|k| dir.join(format!("s{k}.npz"))).collect();
-    let runs: [(&[&str], Vec<(&str, &str)>); 5] = [(&["--shard", "1/5"], vec![]), (&[], array("2")), (&["--shard", "3/5"], array("5")), (&[], array("4")), (&[], array("5"))];
+    type Run<'a> = (&'a [&'a str], Vec<(&'a str, &'a str)>);
+    let runs: [Run; 5] = [(&["--shard", "1/5"], vec![]), (&[], array("2")), (&["--shard", "3/5"], array("5")), (&[], array("4")), (&[], array("5"))];
     for (k, (flags, env)) in runs.iter().enumerate() {
         let o = datagen_shard(&shards[k], flags, env);
         let stderr = String::from_utf8_lossy(&o.stderr);
