@@ -1,15 +1,18 @@
-"""`nudge plan --threads N` against `--threads 1`, side by side in one run.
+"""`nudge plan --threads N` against one thread, side by side in one run.
 
     python3 scripts/bench_threads.py [--scenes scenes/slalom.xml,...] [--seeds 10] [--threads 2]
                                      [--param KEY=VALUE ...] [--out results/threads.jsonl]
 
-For every scene and seed 1..S, plans once with one thread and once with N threads (the two runs
-alternate, so machine load falls on both alike) with `--param shortcutters=none` (the search
-alone is measured), and prints per scene the median wall-clock time to the first solution, the
-median MuJoCo steps and iterations to it, solved counts, and the ratios one thread / N threads.
-Each run is appended to --out as one JSON line, and a rerun of the same (scene, seed, threads)
-also checks that the plan is the same (determinism). Exits 2 on bad input, 1 when a rerun
-differs.
+For every scene and seed 1..S, plans three times, one run after the other (so machine load
+falls on all alike), with `--param shortcutters=none` (the search alone is measured):
+  1     one thread, one random stream (the plain search, `--threads 1`);
+  1s    one thread, a stream per iteration (`--threads 1 --param iteration_streams=true`):
+        the same search as N threads run, so it must give the same plan (checked);
+  N     N threads.
+It prints per scene the median wall-clock time to the first solution, MuJoCo steps and
+iterations to it, and the ratios 1s / N (the speed-up on the same search) and 1 / N (against
+the plain search). Each run is appended to --out as one JSON line. Exits 2 on bad input, 1
+when N threads and 1s give different plans.
 """
 import argparse, json, os, statistics, subprocess, sys, tempfile
 
@@ -22,10 +25,13 @@ def fail(message):
     sys.exit(2)
 
 
-def plan(scene, seed, threads, params, tmp):
-    out = os.path.join(tmp, f"plan_{threads}_{seed}.json")
+def plan(scene, seed, mode, params, tmp):
+    threads = 1 if mode == "1s" else int(mode)
+    out = os.path.join(tmp, f"plan_{mode}_{seed}.json")
     cmd = [NUDGE, "plan", scene, "--seed", str(seed), "--threads", str(threads), "--time-limit", "0",
            "--step-limit", "5000000", "--param", "shortcutters=none", "--out", out, "--quiet"]
+    if mode == "1s":
+        cmd += ["--param", "iteration_streams=true"]
     for p in params:
         cmd += ["--param", p]
     r = subprocess.run(cmd, capture_output=True, text=True)
@@ -35,10 +41,10 @@ def plan(scene, seed, threads, params, tmp):
     s = p["stats"]
     actions = [(a["ctrl"], a["push_steps"]) for a in p["actions"]]
     return {
-        "scene": os.path.basename(scene)[:-4], "seed": seed, "threads": threads, "solved": p["solved"],
+        "scene": os.path.basename(scene)[:-4], "seed": seed, "mode": mode, "solved": p["solved"],
         "first_solution_time_s": s["first_solution_time_s"], "first_solution_mj_steps": s["first_solution_mj_steps"],
         "first_solution_iteration": s["first_solution_iteration"], "planning_time_s": s["planning_time_s"],
-        "actions": actions,
+        "actions": actions, "qpos": [a["qpos"] for a in p["actions"]],
     }
 
 
@@ -62,39 +68,38 @@ def main():
     for s in scenes:
         if not os.path.isfile(s):
             fail(f"{s}: no such scene file")
-    seen = {}
-    if a.out and os.path.exists(a.out):
-        for line in open(a.out):
-            r = json.loads(line)
-            seen[(r["scene"], r["seed"], r["threads"], tuple(r.get("params", [])))] = r["actions"]
     differs = 0
-    print("| scene | solved (1 / N) | time to first solution, s (1 / N) | ratio | MuJoCo steps (1 / N) | ratio | iterations (1 / N) |")
+    n = str(a.threads)
+    print(f"| scene | solved (1 / 1s / {n}) | time to first solution, s (1 / 1s / {n}) | speed-up 1s / {n} | 1 / {n} | MuJoCo steps (1 / {n}) | iterations (1 / {n}) |")
     print("| :-- | --: | --: | --: | --: | --: | --: |")
     with tempfile.TemporaryDirectory() as tmp:
         for scene in scenes:
-            runs = {1: [], a.threads: []}
+            runs = {"1": [], "1s": [], n: []}
             for seed in range(1, a.seeds + 1):
-                for t in (1, a.threads):
-                    r = plan(scene, seed, t, a.param, tmp)
+                for mode in ("1", "1s", n):
+                    r = plan(scene, seed, mode, a.param, tmp)
                     r["params"] = a.param
-                    key = (r["scene"], seed, t, tuple(a.param))
-                    if key in seen and json.loads(json.dumps(r["actions"])) != seen[key]:
-                        print(f"bench_threads.py: {r['scene']} seed {seed} threads {t}: the plan differs from the one in {a.out}", file=sys.stderr)
-                        differs += 1
                     if a.out:
                         with open(a.out, "a") as f:
-                            f.write(json.dumps(r) + "\n")
-                    runs[t].append(r)
-            one, many = runs[1], runs[a.threads]
-            def med(rs, k):
-                # Unsolved runs count as their whole planning time / step cap (a censored median).
-                return median([r[k] if r["solved"] else float("inf") for r in rs])
-            t1, tn = med(one, "first_solution_time_s"), med(many, "first_solution_time_s")
-            s1, sn = med(one, "first_solution_mj_steps"), med(many, "first_solution_mj_steps")
-            i1, i_n = med(one, "first_solution_iteration"), med(many, "first_solution_iteration")
+                            f.write(json.dumps({k: v for k, v in r.items() if k not in ("actions", "qpos")}) + "\n")
+                    runs[mode].append(r)
+                if runs["1s"][-1]["qpos"] != runs[n][-1]["qpos"]:
+                    print(f"bench_threads.py: {scene} seed {seed}: {n} threads and one thread with iteration streams give different plans", file=sys.stderr)
+                    differs += 1
+            def med(mode, k):
+                # Unsolved runs count as infinite (a censored median).
+                return median([r[k] if r["solved"] else float("inf") for r in runs[mode]])
+            t = {m: med(m, "first_solution_time_s") for m in runs}
+            steps = {m: med(m, "first_solution_mj_steps") for m in runs}
+            its = {m: med(m, "first_solution_iteration") for m in runs}
+            solved = {m: f"{sum(r['solved'] for r in runs[m])}/{len(runs[m])}" for m in runs}
             name = os.path.basename(scene)[:-4]
-            print(f"| `{name}` | {sum(r['solved'] for r in one)}/{len(one)} / {sum(r['solved'] for r in many)}/{len(many)} | "
-                  f"{t1:.2f} / {tn:.2f} | {t1 / tn:.2f} | {s1:,.0f} / {sn:,.0f} | {s1 / sn:.2f} | {i1:.0f} / {i_n:.0f} |", flush=True)
+            print(f"| `{name}` | {solved['1']} / {solved['1s']} / {solved[n]} | {t['1']:.2f} / {t['1s']:.2f} / {t[n]:.2f} | "
+                  f"{t['1s'] / t[n]:.2f} | {t['1'] / t[n]:.2f} | {steps['1']:,.0f} / {steps[n]:,.0f} | {its['1']:.0f} / {its[n]:.0f} |", flush=True)
+            # The speed-up on the same search, seed by seed (its median is the robust figure).
+            per_seed = [x["first_solution_time_s"] / y["first_solution_time_s"] for x, y in zip(runs["1s"], runs[n]) if x["solved"] and y["solved"]]
+            if per_seed:
+                print(f"|   | per-seed speed-up 1s / {n}: median {median(per_seed):.2f}, range {min(per_seed):.2f} to {max(per_seed):.2f} | | | | | |", flush=True)
     sys.exit(1 if differs else 0)
 
 

@@ -133,26 +133,40 @@ fn the_same_seed_gives_the_same_shortcut_plan_under_background_load() {
 }
 
 #[test]
-fn several_threads_give_the_same_plan_under_load_and_it_replays() {
-    // A batch-parallel search: the plan depends on (seed, threads), not on which thread ran
-    // which iteration, so a loaded machine (two busy threads beside the planner's) writes the
-    // same plan, byte for byte apart from wall-clock fields.
+fn every_thread_count_gives_the_same_plan_under_load_and_it_replays() {
+    // With two or more threads (or one with iteration_streams) every iteration has its own
+    // random stream and the tree grows as one thread would grow it, so the plan is the same for
+    // every thread count, and a loaded machine (two busy threads beside the planner's) writes it
+    // byte for byte, apart from wall-clock fields and the thread count.
     let dir = TempDir::new("planner-threads");
-    for (algorithm, scene, threads) in [("slice-rrt", "scenes/slalom.xml", "2"), ("slice-rrt", "scenes/push_one.xml", "3"), ("hybrid-rrt", "scenes/push_one.xml", "2")] {
-        let (a, b) = (dir.join(format!("{algorithm}-{threads}-a.json")), dir.join(format!("{algorithm}-{threads}-b.json")));
-        let flags = ["--iterations", "3000", "--threads", threads];
-        assert_eq!(plan(scene, algorithm, 4, &a, &flags).status.code(), Some(0), "{algorithm} {scene}");
-        {
+    let same = |v: serde_json::Value| {
+        let mut v = without_wall_clock(v);
+        v["stats"].as_object_mut().unwrap().remove("threads");
+        v
+    };
+    for (algorithm, scene) in [("slice-rrt", "scenes/slalom.xml"), ("hybrid-rrt", "scenes/push_one.xml")] {
+        let run = |name: &str, extra: &[&str]| {
+            let out = dir.join(format!("{algorithm}-{name}.json"));
+            let flags = [&["--iterations", "3000"][..], extra].concat();
+            assert_eq!(plan(scene, algorithm, 4, &out, &flags).status.code(), Some(0), "{algorithm} {scene} {name}");
+            read_json(&out)
+        };
+        let two = run("2", &["--threads", "2"]);
+        let loaded = {
             let _load = BusyLoad::start(2);
-            assert_eq!(plan(scene, algorithm, 4, &b, &flags).status.code(), Some(0), "{algorithm} {scene}");
-        }
-        let (pa, pb) = (without_wall_clock(read_json(&a)), without_wall_clock(read_json(&b)));
-        assert_eq!(pa, pb, "{algorithm} {scene} --threads {threads}");
-        assert_eq!(pa["stats"]["threads"].as_u64(), Some(threads.parse().unwrap()));
-        let r = Command::new(bin()).arg("replay").arg(&a).output().unwrap();
+            run("2-loaded", &["--threads", "2"])
+        };
+        let three = run("3", &["--threads", "3"]);
+        let one = run("1-streams", &["--threads", "1", "--param", "iteration_streams=true"]);
+        assert_eq!(two["stats"]["threads"], 2);
+        assert_eq!(three["stats"]["threads"], 3);
+        assert_eq!(same(two.clone()), same(loaded), "{algorithm}: two threads under load");
+        assert_eq!(same(two.clone()), same(three), "{algorithm}: three threads");
+        assert_eq!(same(two.clone()), same(one), "{algorithm}: one thread with iteration streams");
+        let r = Command::new(bin()).arg("replay").arg(dir.join(format!("{algorithm}-2.json"))).output().unwrap();
         assert_eq!(r.status.code(), Some(0), "{}", String::from_utf8_lossy(&r.stdout));
     }
-    // One thread is the sequential search; two explore in batches, so they differ.
+    // One thread on one stream is the plain search: another plan.
     let (one, two) = (dir.join("one.json"), dir.join("two.json"));
     let raw = ["--iterations", "3000", "--param", "shortcutters=none"];
     assert_eq!(plan("scenes/slalom.xml", "slice-rrt", 4, &one, &[&raw[..], &["--threads", "1"]].concat()).status.code(), Some(0));

@@ -283,8 +283,14 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
             s.planning_time_s,
             100.0 * s.physics_time_s / (threads as f64 * s.planning_time_s).max(1e-12),
         );
-        if threads > 1 && s.parallel_wall_s > 0.0 {
-            eprintln!("threads: busy {:.0}% of the search's batches ({} iterations per thread per batch)", 100.0 * s.parallel_busy_s / (threads as f64 * s.parallel_wall_s), params.parallel_batch);
+        if threads > 1 && s.parallel_runs > 0 {
+            eprintln!(
+                "threads: {} iterations run for the {} added ({} run ahead of time and not needed, {} run again because an earlier one changed their choice)",
+                s.parallel_runs,
+                s.iterations,
+                s.parallel_runs.saturating_sub(s.iterations + s.parallel_reruns),
+                s.parallel_reruns
+            );
         }
         if result.solved {
             let search = s.first_solution_mj_steps.unwrap_or(0);

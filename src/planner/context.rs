@@ -88,6 +88,32 @@ pub struct Extension {
     pub nodes: Vec<Vec<EdgeStep>>,
 }
 
+/// What an iteration read from the tree: enough to tell, once other iterations have added
+/// nodes, whether it would have chosen the same (see [`super::parallel`]). The tree only grows,
+/// and the nearest-neighbour queries take the first of equally near candidates, so a new slice
+/// or node changes a choice only when it is at least as near as the one chosen.
+#[derive(Clone, Debug)]
+pub enum Read {
+    /// slice-rrt: the tree had `nodes` nodes and `slices` slices; the slice nearest `desired`
+    /// was `slice` (at `slice_distance`), and its node nearest `robot` was at `near_distance`.
+    Slice { nodes: usize, slices: usize, desired: Vec<Pose2>, slice: usize, slice_distance: f64, robot: Pose2, near_distance: f64 },
+    /// hybrid-rrt and rrt: the node nearest the composite sample was at `distance`.
+    Composite { nodes: usize, robot: Pose2, objects: Vec<Pose2>, robot_weight: f64, distance: f64 },
+}
+
+impl Read {
+    /// Whether the nodes and slices `tree` gained since the read leave every choice as it was.
+    pub fn still_holds(&self, tree: &Tree) -> bool {
+        match self {
+            Read::Slice { nodes, slices, desired, slice, slice_distance, robot, near_distance } => {
+                (*slices..tree.slices.len()).all(|s| tree.slice_distance_to(s, desired) > *slice_distance)
+                    && (*nodes..tree.nodes.len()).all(|n| tree.nodes[n].slice != *slice || tree.robot_distance_to(n, robot) > *near_distance)
+            }
+            Read::Composite { nodes, robot, objects, robot_weight, distance } => (*nodes..tree.nodes.len()).all(|n| tree.composite_distance_to(n, robot, objects, *robot_weight) > *distance),
+        }
+    }
+}
+
 pub struct Search<'a> {
     pub ex: Explorer<'a>,
     pub tree: Tree,
@@ -143,7 +169,7 @@ impl<'a> Search<'a> {
     }
 
     /// An empty tree at the start state (the root every tree of this search has).
-    fn fresh_tree(&self) -> Tree {
+    pub(crate) fn fresh_tree(&self) -> Tree {
         Tree::new(self.tree.nodes[0].state.clone(), MOVED_TOLERANCE, self.params.object_yaw_weight, self.params.robot_yaw_weight)
     }
 

@@ -5,23 +5,47 @@
 //! simulated); every candidate is propagated as a black box and the one ending closest to the
 //! sampled composite state is kept.
 
-use super::context::{Explorer, Extension, Search};
+use super::context::{Explorer, Extension, Read, Search};
 use super::tree::{composite_distance, EdgeStep, Tree};
 use crate::guidance::simple::standard_normal;
 use crate::guidance::Command;
 use crate::plan::ActionKind;
 use rand::Rng;
 
+/// What an extension reads from the tree: the sampled composite state and the node closest to it.
+pub struct Choice {
+    robot_sample: crate::geometry::Pose2,
+    objects_sample: Vec<crate::geometry::Pose2>,
+    near: usize,
+    start: crate::physics::RestState,
+    pub read: Read,
+}
+
 /// One extension against `tree`, which it only reads; each control sample is a primitive with
 /// probability `primitive_probability` (1 - `action_noise`), else a uniformly random control.
-pub fn explore(search: &mut Explorer, tree: &Tree, primitive_probability: f64) -> Extension {
+pub fn explore(search: &mut Explorer, tree: &Tree, primitive_probability: f64) -> (Extension, Read) {
+    let choice = choose(search, tree);
+    let read = choice.read.clone();
+    (extend(search, choice, primitive_probability), read)
+}
+
+/// The composite sample and the node closest to it.
+pub fn choose(search: &mut Explorer, tree: &Tree) -> Choice {
+    let nodes = tree.nodes.len();
     let robot_sample = search.uniform_robot_pose();
     let objects_sample = search.sample_arrangement();
     let t0 = std::time::Instant::now();
     let near = tree.nearest_composite(&robot_sample, &objects_sample, search.params.robot_weight);
     search.stats.tree_time_s += t0.elapsed().as_secs_f64();
-    let start = &tree.nodes[near].state;
+    let distance = tree.composite_distance_to(near, &robot_sample, &objects_sample, search.params.robot_weight);
+    let read = Read::Composite { nodes, robot: robot_sample, objects: objects_sample.clone(), robot_weight: search.params.robot_weight, distance };
+    Choice { robot_sample, objects_sample, near, start: tree.nodes[near].state.clone(), read }
+}
 
+/// The best of `control_samples` candidates from the chosen node, without reading the tree.
+pub fn extend(search: &mut Explorer, choice: Choice, primitive_probability: f64) -> Extension {
+    let Choice { robot_sample, objects_sample, near, start, .. } = choice;
+    let start = &start;
     let mut best: Option<(f64, Vec<EdgeStep>)> = None;
     for _ in 0..search.params.control_samples {
         let plan = if primitive_probability > 0.0 && search.rng.gen_bool(primitive_probability) {

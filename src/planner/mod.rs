@@ -78,11 +78,13 @@ pub struct Stats {
     /// Threads the search ran on (`nudge plan --threads`); with more than one, the `_time_s`
     /// fields of physics and guidance add up over threads.
     pub threads: usize,
-    /// With several threads: the wall-clock of the search's batches, and the seconds the
-    /// threads spent exploring in them; `parallel_busy_s / (threads * parallel_wall_s)` is the
-    /// share of the threads' time that did work (the rest waited for a batch's last iteration).
-    pub parallel_wall_s: f64,
-    pub parallel_busy_s: f64,
+    /// With several threads: iterations run on all threads (ahead of time, and again when an
+    /// earlier one changed what they would have chosen), and how many were run again. They
+    /// depend on timing, so plan files leave them out; `nudge plan` prints them.
+    #[serde(skip)]
+    pub parallel_runs: u64,
+    #[serde(skip)]
+    pub parallel_reruns: u64,
 }
 
 /// A planner's answer: the actions to the goal, or to the node closest to it (approximate).
@@ -92,8 +94,8 @@ pub struct PlanResult {
     pub stats: Stats,
 }
 
-/// One iteration of `algorithm` against `tree` (read only): what it would add.
-pub(crate) fn explore(algorithm: Algorithm, ex: &mut context::Explorer, tree: &tree::Tree) -> context::Extension {
+/// One iteration of `algorithm` against `tree` (read only): what it would add, and what it read.
+pub(crate) fn explore(algorithm: Algorithm, ex: &mut context::Explorer, tree: &tree::Tree) -> (context::Extension, context::Read) {
     match algorithm {
         Algorithm::SliceRrt => slice_rrt::explore(ex, tree),
         Algorithm::HybridRrt => hybrid_rrt::explore(ex, tree, 1.0 - ex.params.action_noise),
@@ -106,7 +108,7 @@ pub(crate) fn explore(algorithm: Algorithm, ex: &mut context::Explorer, tree: &t
 pub(crate) fn search_loop(algorithm: Algorithm, search: &mut Search, progress: &mut dyn Progress) {
     let mut j = 0;
     while !search.should_stop(j) {
-        let extension = explore(algorithm, &mut search.ex, &search.tree);
+        let (extension, _) = explore(algorithm, &mut search.ex, &search.tree);
         search.commit(extension);
         search.found_at(j);
         search.report(j, progress);
@@ -114,9 +116,10 @@ pub(crate) fn search_loop(algorithm: Algorithm, search: &mut Search, progress: &
     }
 }
 
-/// [`search_loop`] on the search's explorer alone, or batch-parallel with helpers.
+/// [`search_loop`] on one stream, or iteration by iteration on streams of their own, with the
+/// helpers running iterations ahead ([`parallel`]).
 fn run_loop(algorithm: Algorithm, search: &mut Search, helpers: &mut [context::Explorer], seed: u64, progress: &mut dyn Progress) {
-    if helpers.is_empty() {
+    if helpers.is_empty() && !search.params.iteration_streams {
         search_loop(algorithm, search, progress);
     } else {
         parallel::search_loop(algorithm, search, helpers, seed, progress);

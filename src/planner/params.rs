@@ -100,10 +100,10 @@ pub struct PlannerParams {
     /// Anytime improvement: MuJoCo steps to spend after the first solution on fresh searches
     /// for cheaper plans (0 = off). The best plan so far is kept, also on Ctrl-C.
     pub improve_steps: u64,
-    /// With several threads (`nudge plan --threads`): iterations each thread explores per
-    /// batch against the same tree before the batch is added to it (see `planner::parallel`).
-    /// Larger batches keep the threads busier, smaller ones keep the tree fresher.
-    pub parallel_batch: u32,
+    /// Each iteration draws from a random stream of its own (the seed and its index), as the
+    /// search on several threads always does; with this on, one thread gives the same plan as
+    /// any number of threads (see `planner::parallel`). Off: one stream for the whole search.
+    pub iteration_streams: bool,
 }
 
 impl Default for PlannerParams {
@@ -135,7 +135,7 @@ impl Default for PlannerParams {
             shortcut_yaw_tolerance: 0.3,
             shortcut_time_s: 120.0,
             improve_steps: 0,
-            parallel_batch: 4,
+            iteration_streams: false,
         }
     }
 }
@@ -172,9 +172,6 @@ impl PlannerParams {
         }
         if self.generator_tries == 0 || self.generator_tries > 1000 {
             return Err("generator_tries must be in 1..=1000".into());
-        }
-        if self.parallel_batch == 0 || self.parallel_batch > 1000 {
-            return Err("parallel_batch must be in 1..=1000".into());
         }
         if self.control_samples == 0 || self.control_samples > 1000 {
             return Err("control_samples must be in 1..=1000".into());

@@ -233,6 +233,21 @@ impl Tree {
         best.1
     }
 
+    /// d_s from slice `slice` to the arrangement `desired` (what [`Tree::nearest_slice`] minimises).
+    pub fn slice_distance_to(&self, slice: usize, desired: &[Pose2]) -> f64 {
+        slice_distance(&self.slices[slice].arrangement, desired, self.object_yaw_weight)
+    }
+
+    /// d_Cr from node `node`'s robot state to `robot` (what [`Tree::nearest_in_slice`] minimises).
+    pub fn robot_distance_to(&self, node: usize, robot: &Pose2) -> f64 {
+        se2_distance(&self.nodes[node].state.robot, robot, self.robot_yaw_weight)
+    }
+
+    /// The composite distance of node `node` (what [`Tree::nearest_composite`] minimises).
+    pub fn composite_distance_to(&self, node: usize, robot: &Pose2, objects: &[Pose2], robot_weight: f64) -> f64 {
+        composite_distance(&self.nodes[node].state, robot, objects, robot_weight, self.robot_yaw_weight, self.object_yaw_weight)
+    }
+
     /// The actions from the root to `node`, in order.
     pub fn path_to(&self, node: usize) -> Vec<EdgeStep> {
         let mut chain = Vec::new();
