@@ -212,6 +212,12 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
         Some(n) => n,
         None => std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1).min(MAX_THREADS),
     };
+    // Two or more threads always give each iteration its own stream: the plan records it, so
+    // that it reads as the one-thread run that makes the same plan.
+    let mut params = params;
+    if threads > 1 {
+        params.iteration_streams = true;
+    }
     let (mut generator, mut policy) = nudge::guidance::build(&guidance_name, &scene, args.models.as_deref(), &root).map_err(nudge::Error::Usage)?;
     // Each helper thread has guidance of its own (ONNX sessions are not shared between threads).
     let mut helper_guidance = Vec::with_capacity(threads - 1);
