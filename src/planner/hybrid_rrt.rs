@@ -23,10 +23,9 @@ pub struct Choice {
 
 /// One extension against `tree`, which it only reads; each control sample is a primitive with
 /// probability `primitive_probability` (1 - `action_noise`), else a uniformly random control.
-pub fn explore(search: &mut Explorer, tree: &Tree, primitive_probability: f64) -> (Extension, Read) {
+pub fn explore(search: &mut Explorer, tree: &Tree, primitive_probability: f64) -> Extension {
     let choice = choose(search, tree);
-    let read = choice.read.clone();
-    (extend(search, choice, primitive_probability), read)
+    extend(search, choice, primitive_probability)
 }
 
 /// The composite sample and the node closest to it.

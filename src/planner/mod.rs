@@ -94,8 +94,8 @@ pub struct PlanResult {
     pub stats: Stats,
 }
 
-/// One iteration of `algorithm` against `tree` (read only): what it would add, and what it read.
-pub(crate) fn explore(algorithm: Algorithm, ex: &mut context::Explorer, tree: &tree::Tree) -> (context::Extension, context::Read) {
+/// One iteration of `algorithm` against `tree` (read only): what it would add.
+pub(crate) fn explore(algorithm: Algorithm, ex: &mut context::Explorer, tree: &tree::Tree) -> context::Extension {
     match algorithm {
         Algorithm::SliceRrt => slice_rrt::explore(ex, tree),
         Algorithm::HybridRrt => hybrid_rrt::explore(ex, tree, 1.0 - ex.params.action_noise),
@@ -108,7 +108,7 @@ pub(crate) fn explore(algorithm: Algorithm, ex: &mut context::Explorer, tree: &t
 pub(crate) fn search_loop(algorithm: Algorithm, search: &mut Search, progress: &mut dyn Progress) {
     let mut j = 0;
     while !search.should_stop(j) {
-        let (extension, _) = explore(algorithm, &mut search.ex, &search.tree);
+        let extension = explore(algorithm, &mut search.ex, &search.tree);
         search.commit(extension);
         search.found_at(j);
         search.report(j, progress);

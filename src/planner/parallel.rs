@@ -16,6 +16,7 @@
 //! not needed count nothing), so those do not depend on timing either.
 
 use super::context::{Explorer, Extension, Progress, Read, Search};
+use super::tree::Tree;
 use super::{hybrid_rrt, slice_rrt, Algorithm};
 use crate::physics::StepCounters;
 use rand::SeedableRng;
@@ -108,8 +109,6 @@ fn run(algorithm: Algorithm, ex: &mut Explorer, tree: &RwLock<Tree>, seed: u64, 
     };
     Done { extension, read, counts: Counts::of(ex).since(&before) }
 }
-
-type Tree = super::tree::Tree;
 
 /// What the threads share: iterations handed out, iterations run and not yet added, and
 /// whether to stop.

@@ -19,10 +19,9 @@ pub struct Choice {
 
 /// One iteration against `tree`, which it only reads: the nodes it would add, for
 /// [`super::Search::commit`]. An extension stops at the first node that reaches the goal.
-pub fn explore(ex: &mut Explorer, tree: &Tree) -> (Extension, Read) {
+pub fn explore(ex: &mut Explorer, tree: &Tree) -> Extension {
     let choice = choose(ex, tree);
-    let read = choice.read.clone();
-    (extend(ex, choice), read)
+    extend(ex, choice)
 }
 
 /// Lines 5-12: a target slice, the closest explored slice, what to move, the robot state to go
