@@ -31,6 +31,23 @@ pub enum FileError {
     OutputIsDirectory { path: PathBuf },
     #[error("{path}: cannot write here: the folder {folder} does not exist")]
     NoFolder { path: PathBuf, folder: PathBuf },
+    #[error("{path}: the {what} is written as {format}; give a file name ending in {}", .extensions.iter().map(|e| format!(".{e}")).collect::<Vec<_>>().join(" or "))]
+    WrongExtension { path: PathBuf, what: &'static str, format: &'static str, extensions: &'static [&'static str] },
+}
+
+/// Checks that an output's extension (case-insensitive) says the format it is written in, so
+/// that `--picture fig.png` never holds SVG bytes. `what` and `format` name the output and its
+/// format in the error ("the plan is written as JSON").
+///
+/// # Errors
+/// [`FileError::WrongExtension`] when the name ends in none of `extensions`.
+pub fn check_extension(out: &Path, what: &'static str, format: &'static str, extensions: &'static [&'static str]) -> Result<(), FileError> {
+    let ext = out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    if ext.as_deref().is_some_and(|e| extensions.contains(&e)) {
+        Ok(())
+    } else {
+        Err(FileError::WrongExtension { path: out.into(), what, format, extensions })
+    }
 }
 
 /// Checks that `path` is a regular file of at most `limit` bytes (`what` names it in errors).

@@ -3,6 +3,7 @@
 
 mod cli;
 
+use clap::error::ErrorKind;
 use clap::Parser;
 use std::process::ExitCode;
 
@@ -14,11 +15,14 @@ fn main() -> ExitCode {
             let _ = e.print();
             return ExitCode::SUCCESS;
         }
+        Err(e) if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            // Plain `nudge` (or `nudge bench`): the usage and the list of commands, as cargo
+            // does, on stderr with exit 2.
+            eprint!("{}", e.render());
+            return ExitCode::from(2);
+        }
         Err(e) => {
-            // One line: clap's first line says what is wrong; the rest is a hint.
-            let text = e.render().to_string();
-            let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("invalid arguments");
-            eprintln!("nudge: error: {}", first.trim_start_matches("error: "));
+            eprintln!("nudge: error: {}", clap_one_line(&e.render().to_string()));
             return ExitCode::from(2);
         }
     };
@@ -28,10 +32,28 @@ fn main() -> ExitCode {
             eprintln!("nudge: {}", one_line(&message));
             ExitCode::from(1)
         }
+        Ok(cli::Outcome::QuietFailure) => ExitCode::from(1),
         Err(e) => {
             eprintln!("nudge: error: {}", one_line(&e.to_string()));
             ExitCode::from(e.exit_code() as u8)
         }
+    }
+}
+
+/// clap's message in one line: its first line says what is wrong; a first line ending in a
+/// colon ("the following required arguments were not provided:") takes the indented lines
+/// after it (the arguments), so that the line names them. The usage and the hint are dropped.
+fn clap_one_line(text: &str) -> String {
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+    let first = lines.next().unwrap_or("invalid arguments").trim_start_matches("error: ").trim_end().to_string();
+    if !first.ends_with(':') {
+        return first;
+    }
+    let named: Vec<&str> = lines.take_while(|l| l.starts_with(' ')).map(str::trim).collect();
+    if named.is_empty() {
+        first.trim_end_matches(':').to_string()
+    } else {
+        format!("{} {}", first, named.join(", "))
     }
 }
 

@@ -2,7 +2,7 @@
 
 use crate::geometry::Pose2;
 use crate::physics::{Action, MujocoPropagator, PhysicsOverrides, Propagator, RestState};
-use crate::scene::LoadedScene;
+use crate::scene::{LoadedScene, SceneFile};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
@@ -21,6 +21,10 @@ pub enum PlanError {
     Format { path: PathBuf, found: String },
     #[error("{path}: the scene {scene} changed since the plan was made (sha256 {found}, plan says {expected})")]
     SceneChanged { path: PathBuf, scene: PathBuf, expected: String, found: String },
+    #[error("{path}: the file {file} that the scene includes changed since the plan was made (sha256 {found}, plan says {expected})")]
+    IncludeChanged { path: PathBuf, file: PathBuf, expected: String, found: String },
+    #[error("{path}: cannot read the file {file} that the scene included when the plan was made: {source}")]
+    IncludeMissing { path: PathBuf, file: PathBuf, source: std::io::Error },
     #[error("{path}: cannot read the scene {scene} that the plan names: {source}")]
     SceneMissing { path: PathBuf, scene: PathBuf, source: std::io::Error },
     #[error("{path}: {message}")]
@@ -37,6 +41,17 @@ pub enum ActionKind {
     Transit,
     Transfer,
     Random,
+}
+
+impl ActionKind {
+    /// The name plans use (`transit`, `transfer`, `random`), also in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            ActionKind::Transit => "transit",
+            ActionKind::Transfer => "transfer",
+            ActionKind::Random => "random",
+        }
+    }
 }
 
 /// One action of a plan and the rest state it led to.
@@ -67,6 +82,24 @@ pub struct Plan {
     pub stats: serde_json::Value,
     pub start_qpos: Vec<f64>,
     pub actions: Vec<PlanAction>,
+    /// Every file the scene includes (MJCF includes and the asset files they name), relative
+    /// to the scene's folder, with its sha256: a replay refuses the plan when one changed.
+    /// Absent in plans of nudge before 0.2 and for scenes that include nothing.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub scene_includes: Vec<SceneFile>,
+    /// The learned-model folder the search queried and its files' sha256; absent when no
+    /// learned network was queried (simple guidance, or an algorithm that asks none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub models: Option<ModelsUsed>,
+}
+
+/// Where the learned networks of a plan came from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModelsUsed {
+    /// The model folder, relative to the plan file's folder (like `scene`).
+    pub folder: PathBuf,
+    /// model.json and every network file it lists, relative to the folder, with sha256.
+    pub files: Vec<SceneFile>,
 }
 
 /// sha256 of a file's bytes, lower-case hex.
@@ -116,6 +149,22 @@ fn normalize(p: &Path) -> PathBuf {
     out
 }
 
+/// [`normalize`] for a relative path: `a/../b` is `b`, and leading `..` are kept.
+fn normalize_relative(p: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut parts: Vec<Component> = Vec::new();
+    for c in p.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir if matches!(parts.last(), Some(Component::Normal(_))) => {
+                parts.pop();
+            }
+            other => parts.push(other),
+        }
+    }
+    parts.iter().map(|c| c.as_os_str()).collect()
+}
+
 /// The version string of the linked MuJoCo library.
 pub fn mujoco_version() -> String {
     // SAFETY: MuJoCo returns a static NUL-terminated string.
@@ -137,8 +186,21 @@ impl PlanAction {
 }
 
 impl Plan {
-    /// A plan of no actions yet for `scene` (its bytes hashed to `scene_sha256`), to be written
-    /// to `out`: the fields that say where it comes from are filled, the run's are empty.
+    /// A plan of no actions yet for `scene`, to be written to `out`: the fields that say where
+    /// it comes from are filled (the scene's sha256 and those of every file it includes), the
+    /// run's are empty.
+    ///
+    /// # Errors
+    /// The scene or a file it includes cannot be read.
+    pub fn for_scene(scene: &Path, out: &Path, physics_overrides: PhysicsOverrides, timestep: f64, start_qpos: Vec<f64>) -> Result<Plan, crate::Error> {
+        let sha = sha256_file(scene).map_err(|e| crate::Error::Io { path: scene.into(), message: e.to_string() })?;
+        let includes = crate::scene::included_files(scene)?;
+        Ok(Plan { scene_includes: includes, ..Plan::new(scene, out, sha, physics_overrides, timestep, start_qpos) })
+    }
+
+    /// A plan of no actions yet for `scene` (its bytes hashed to `scene_sha256`; no includes
+    /// recorded), to be written to `out`: the fields that say where it comes from are filled,
+    /// the run's are empty.
     pub fn new(scene: &Path, out: &Path, scene_sha256: String, physics_overrides: PhysicsOverrides, timestep: f64, start_qpos: Vec<f64>) -> Plan {
         Plan {
             format: FORMAT.into(),
@@ -154,6 +216,8 @@ impl Plan {
             stats: serde_json::Value::Null,
             start_qpos,
             actions: Vec::new(),
+            scene_includes: Vec::new(),
+            models: None,
         }
     }
 
@@ -219,11 +283,22 @@ impl Plan {
         Ok(())
     }
 
-    /// Checks that the scene file is the one the plan was made in.
+    /// Checks that the scene file is the one the plan was made in, and every file it included
+    /// then (`scene_includes`, relative to the scene's folder) too.
     pub fn check_scene(&self, plan_path: &Path, scene_path: &Path) -> Result<(), PlanError> {
         let found = sha256_file(scene_path).map_err(|source| PlanError::SceneMissing { path: plan_path.into(), scene: scene_path.into(), source })?;
         if found != self.scene_sha256 {
             return Err(PlanError::SceneChanged { path: plan_path.into(), scene: scene_path.into(), expected: self.scene_sha256.clone(), found });
+        }
+        let folder = scene_path.parent().unwrap_or(Path::new(""));
+        for inc in &self.scene_includes {
+            let file = folder.join(&inc.file);
+            // Named in errors as a user would write it (`mjcf/table.xml`, not `scenes/../mjcf/table.xml`).
+            let shown = if file.is_absolute() { normalize(&file) } else { normalize_relative(&file) };
+            let found = sha256_file(&file).map_err(|source| PlanError::IncludeMissing { path: plan_path.into(), file: shown.clone(), source })?;
+            if found != inc.sha256 {
+                return Err(PlanError::IncludeChanged { path: plan_path.into(), file: shown, expected: inc.sha256.clone(), found });
+            }
         }
         Ok(())
     }

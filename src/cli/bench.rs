@@ -98,6 +98,7 @@ pub struct RunArgs {
     /// study never mixes parameters.
     #[arg(long = "param", value_name = "KEY=VALUE")]
     pub params: Vec<String>,
+    /// No progress bar or summary line (for scripts).
     #[arg(long, short)]
     pub quiet: bool,
     /// The physics every trial runs with (recorded in each record's `physics`).
@@ -287,8 +288,10 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    eprintln!("{} trials run ({} solved), appended to {}", ran, solved.into_inner(), args.records.display());
-    Ok(if stop.load(Ordering::Relaxed) { Outcome::Failure("interrupted; the finished trials are recorded (--resume continues)".into()) } else { Outcome::Success })
+    if !args.quiet {
+        eprintln!("{} trials run ({} solved), appended to {}", ran, solved.into_inner(), args.records.display());
+    }
+    Ok(if stop.load(Ordering::Relaxed) { Outcome::failure(args.quiet, "interrupted (Ctrl-C); the finished trials are recorded (--resume continues)".into()) } else { Outcome::Success })
 }
 
 fn io_error(path: &std::path::Path, e: impl std::fmt::Display) -> nudge::Error {
@@ -325,7 +328,7 @@ fn report(args: ReportArgs) -> Result<Outcome, nudge::Error> {
     ompl_log::write_ompl_logs(&records, &args.out_dir.join("ompl"), &meta).map_err(|e| io_error(&args.out_dir, e))?;
     let csv = args.out_dir.join("records.csv");
     io::write_records(&csv, &records).map_err(|e| io_error(&csv, e))?;
-    print!("{summary}");
+    out!("{summary}");
     eprintln!("wrote {} (summary.md, plots, ompl/, records.csv)", args.out_dir.display());
     Ok(Outcome::Success)
 }

@@ -41,9 +41,9 @@ pub fn run(args: BenchGuidanceArgs) -> Result<Outcome, nudge::Error> {
     let settings = LatencySettings::new(args.queries, args.seed, params.generator_tries as usize);
     let rows = latency::measure(&mut guidances, &limits, &settings);
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&rows).expect("serialisable"));
+        outln!("{}", serde_json::to_string_pretty(&rows).expect("serialisable"));
     } else {
-        print!("{}", latency::table(&rows));
+        out!("{}", latency::table(&rows));
     }
     Ok(Outcome::Success)
 }

@@ -32,15 +32,15 @@ pub fn run(args: BenchPhysicsArgs) -> Result<Outcome, nudge::Error> {
         return Err(nudge::Error::Usage("--actions and --rounds must be at least 1".into()));
     }
     if !args.json {
-        println!("{:<28} {:>7} {:>7} {:>12} {:>12} {:>14} {:>10} {:>9}", "scene", "actions", "valid", "steps/action", "bare step/s", "propagate st/s", "ratio", "ms/action");
+        outln!("{:<28} {:>7} {:>7} {:>12} {:>12} {:>14} {:>10} {:>9}", "scene", "actions", "valid", "steps/action", "bare step/s", "propagate st/s", "ratio", "ms/action");
     }
     for path in &scenes {
         let loaded = nudge::open_scene(path, &PhysicsOverrides::default())?;
         let b = nudge::bench::physics::run(&loaded, args.actions, args.rounds, args.seed);
         if args.json {
-            println!("{}", serde_json::to_string(&b).expect("serialisable"));
+            outln!("{}", serde_json::to_string(&b).expect("serialisable"));
         } else {
-            println!(
+            outln!(
                 "{:<28} {:>7} {:>7} {:>12.0} {:>12.0} {:>14.0} {:>10.3} {:>9.3}",
                 path.display(), b.actions, b.valid_actions, b.mean_steps_per_action, b.bare_steps_per_s, b.propagate_steps_per_s, b.overhead_ratio, b.mean_propagate_ms
             );

@@ -44,6 +44,7 @@ pub struct DatagenArgs {
     /// Output file (.npz).
     #[arg(long, required = true)]
     pub out: Option<PathBuf>,
+    /// No progress bar or summary line (for scripts).
     #[arg(long, short)]
     pub quiet: bool,
 }
@@ -83,6 +84,7 @@ pub fn run(args: DatagenArgs) -> Result<Outcome, nudge::Error> {
         inputs.push((a, "actuators file"));
     }
     nudge::files::check_output(&out, &inputs)?;
+    nudge::files::check_extension(&out, "training data", "NumPy .npz", &["npz"])?;
     // --shard, else the Slurm array task this process is (nudge::shard has the precedence).
     let choice = nudge::shard::from_environment(args.shard.as_deref())?;
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
@@ -116,13 +118,16 @@ pub fn run(args: DatagenArgs) -> Result<Outcome, nudge::Error> {
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    eprintln!("wrote {} ({} samples, {} valid{})", out.display(), report.samples, report.valid, if report.interrupted { ", interrupted: the tasks finished before Ctrl-C" } else { "" });
-    Ok(if report.interrupted { Outcome::Failure("interrupted".into()) } else { Outcome::Success })
+    if !args.quiet {
+        eprintln!("wrote {} ({} samples, {} valid{})", out.display(), report.samples, report.valid, if report.interrupted { ", interrupted: the tasks finished before Ctrl-C" } else { "" });
+    }
+    Ok(if report.interrupted { Outcome::failure(args.quiet, format!("interrupted (Ctrl-C); {} holds the tasks finished before it", out.display())) } else { Outcome::Success })
 }
 
 fn merge(args: MergeArgs) -> Result<Outcome, nudge::Error> {
     let inputs: Vec<(&std::path::Path, &'static str)> = args.inputs.iter().map(|p| (p.as_path(), "shard")).collect();
     nudge::files::check_output(&args.out, &inputs)?;
+    nudge::files::check_extension(&args.out, "training data", "NumPy .npz", &["npz"])?;
     let report = datagen::merge(&args.inputs, &args.out)?;
     eprintln!("wrote {} ({} samples, {} valid, from {} shards)", args.out.display(), report.samples, report.valid, report.shards);
     Ok(Outcome::Success)

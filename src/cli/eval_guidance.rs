@@ -20,7 +20,7 @@ pub struct EvalArgs {
     pub attempts: usize,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Write Fig. 2a (generated robot poses for a desired push) to this SVG.
+    /// Write Fig. 2a (generated robot poses for a desired push) to this SVG file (.svg).
     #[arg(long)]
     pub picture: Option<PathBuf>,
     /// The guidances to compare, comma-separated: simple, learned, or a GENERATOR/POLICY mix
@@ -38,6 +38,7 @@ pub fn run(args: EvalArgs) -> Result<Outcome, nudge::Error> {
     }
     if let Some(picture) = &args.picture {
         nudge::files::check_output(picture, &[(&args.robot, "robot")])?;
+        nudge::files::check_extension(picture, "picture (Fig. 2a)", "SVG", &["svg"])?;
     }
     let parts = WorldParts::for_robot(&args.robot, None)?;
     let probe = parts.build(eval::CLASSES[0].1, "eval-probe")?;
@@ -58,9 +59,9 @@ pub fn run(args: EvalArgs) -> Result<Outcome, nudge::Error> {
     }
     let rows = eval::evaluate(&parts, &mut guidances, args.attempts, args.seed)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&rows).expect("serialisable"));
+        outln!("{}", serde_json::to_string_pretty(&rows).expect("serialisable"));
     } else {
-        print!("{}", eval::table(&rows));
+        out!("{}", eval::table(&rows));
     }
     Ok(Outcome::Success)
 }

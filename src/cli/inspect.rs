@@ -128,27 +128,27 @@ pub fn run(args: InspectArgs) -> Result<Outcome, nudge::Error> {
         warnings: &s.warnings,
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("serialisable"));
+        outln!("{}", serde_json::to_string_pretty(&report).expect("serialisable"));
         return Ok(Outcome::Success);
     }
-    println!("scene      {}", s.path.display());
-    println!("timestep   {} s    start from {}", s.timestep, s.start_source);
-    println!("workspace  {}", region_text(&s.workspace));
+    outln!("scene      {}", s.path.display());
+    outln!("timestep   {} s    start from {}", s.timestep, s.start_source);
+    outln!("workspace  {}", region_text(&s.workspace));
     if !s.object_obstacle_contact {
-        println!("contact    objects may not touch static obstacles (nudge_object_obstacle_contact 0)");
+        outln!("contact    objects may not touch static obstacles (nudge_object_obstacle_contact 0)");
     }
     if !s.planner_defaults.is_empty() {
-        println!("planner    {} (the scene's nudge_params)", s.planner_defaults.join(" "));
+        outln!("planner    {} (the scene's nudge_params)", s.planner_defaults.join(" "));
     }
     let l = s.robot.velocity_limits;
-    println!(
+    outln!(
         "robot      start {}    velocity limits vx [{}, {}] m/s, vy [{}, {}] m/s, vyaw [{}, {}] rad/s",
         pose_text(&s.start_robot), l[0][0], l[0][1], l[1][0], l[1][1], l[2][0], l[2][1]
     );
-    println!();
-    println!("{:<16} {:<8} {:<9} {:<8} {:>8} {:>9} {:>15}  {:<24} goal", "object", "role", "shape", "joints", "mass kg", "friction", "half-extents m", "start (x, y, yaw)");
+    outln!();
+    outln!("{:<16} {:<8} {:<9} {:<8} {:>8} {:>9} {:>15}  {:<24} goal", "object", "role", "shape", "joints", "mass kg", "friction", "half-extents m", "start (x, y, yaw)");
     for o in &report.objects {
-        println!(
+        outln!(
             "{:<16} {:<8} {:<9} {:<8} {:>8.4} {:>9.4} {:>15}  {:<24} {}",
             o.name,
             if o.target { "target" } else { "obstacle" },
@@ -161,23 +161,23 @@ pub fn run(args: InspectArgs) -> Result<Outcome, nudge::Error> {
             o.goal.map(|g| region_text(&g)).unwrap_or_else(|| "-".into())
         );
     }
-    println!();
+    outln!();
     if s.obstacles.is_empty() {
-        println!("static obstacles: none");
+        outln!("static obstacles: none");
     } else {
-        println!("{:<16} {:<9} {:<24} size", "static obstacle", "kind", "pose (x, y, yaw)");
+        outln!("{:<16} {:<9} {:<24} size", "static obstacle", "kind", "pose (x, y, yaw)");
         for o in &report.obstacles {
             let name = if o.name.is_empty() { "(unnamed)" } else { o.name };
-            println!("{:<16} {:<9} {:<24} {:.3} {:.3} {:.3}", name, o.kind, pose_text(&o.pose), o.size[0], o.size[1], o.size[2]);
+            outln!("{:<16} {:<9} {:<24} {:.3} {:.3} {:.3}", name, o.kind, pose_text(&o.pose), o.size[0], o.size[1], o.size[2]);
         }
     }
     for w in report.warnings {
-        println!("warning: {w}");
+        outln!("warning: {w}");
     }
     if !report.start_problems.is_empty() {
-        println!();
+        outln!();
         for p in &report.start_problems {
-            println!("start problem: {p}");
+            outln!("start problem: {p}");
         }
     }
     Ok(Outcome::Success)

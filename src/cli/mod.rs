@@ -1,11 +1,30 @@
 //! Command-line arguments, parsed once into validated settings, and the commands.
 
+/// `println!` for command output: a closed pipe (`nudge ... | head -1`) ends the process
+/// quietly with exit 0, as the reader has all it wanted; any other write error is reported.
+macro_rules! outln {
+    () => {
+        $crate::cli::output::write_stdout(format_args!("\n"))
+    };
+    ($($arg:tt)*) => {
+        $crate::cli::output::write_stdout(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+
+/// `print!` for command output, with [`outln!`]'s handling of a closed pipe.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::cli::output::write_stdout(format_args!($($arg)*))
+    };
+}
+
 mod bench;
 mod bench_guidance;
 mod bench_physics;
 mod datagen;
 mod eval_guidance;
 mod inspect;
+pub mod output;
 mod physics_args;
 mod plan;
 mod render;
@@ -22,10 +41,23 @@ pub enum Outcome {
     Success,
     /// Valid input, but no solution or a replay that does not reproduce (exit 1).
     Failure(String),
+    /// A failure the user asked not to be told about (`--quiet`): exit 1, nothing printed.
+    QuietFailure,
+}
+
+impl Outcome {
+    /// A failure, said or not: `--quiet` keeps the exit code and drops the message.
+    pub fn failure(quiet: bool, message: String) -> Outcome {
+        if quiet {
+            Outcome::QuietFailure
+        } else {
+            Outcome::Failure(message)
+        }
+    }
 }
 
 #[derive(Parser, Debug)]
-#[command(name = "nudge", version, about = "Non-prehensile rearrangement planning in MuJoCo: push objects into their goals")]
+#[command(name = "nudge", version, arg_required_else_help = true, about = "Non-prehensile rearrangement planning in MuJoCo: push objects into their goals")]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -57,6 +89,20 @@ pub enum Command {
     Robot(robot::RobotArgs),
     /// Re-simulate a plan and check that it reproduces (to 1e-9) and reaches every goal.
     Replay(replay::ReplayArgs),
+    /// Print this command reference as Markdown (docs/commands.md is its output).
+    #[command(hide = true)]
+    MarkdownHelp,
+}
+
+/// The command reference, generated from the argument definitions (docs/commands.md).
+pub fn markdown_help() -> String {
+    let options = clap_markdown::MarkdownOptions::new().title("nudge command reference".into()).show_footer(false).show_table_of_contents(true);
+    let text = clap_markdown::help_markdown_custom::<Cli>(&options);
+    let intro = "Generated from the command's own argument definitions by `nudge markdown-help` (a test checks that this copy is current; after changing a flag run `target/release/nudge markdown-help > docs/commands.md`). Exit codes, the physics flags and the plan format are described in [the user guide](README.md).\n\n";
+    match text.split_once("\n\n") {
+        Some((title, rest)) => format!("{title}\n\n{intro}{rest}"),
+        None => text,
+    }
 }
 
 pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
@@ -73,5 +119,9 @@ pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
         Command::Render(a) => render::run(a),
         Command::Shortcut(a) => shortcut::run(a),
         Command::Robot(a) => robot::run(a),
+        Command::MarkdownHelp => {
+            out!("{}", markdown_help());
+            Ok(Outcome::Success)
+        }
     }
 }

@@ -17,7 +17,8 @@ pub struct PlanArgs {
     pub algorithm: Algorithm,
     /// simple (hand-made generator and policy), learned (ONNX models), or a GENERATOR/POLICY
     /// mix such as learned/simple; default: learned when models/ holds a model trained for the
-    /// scene's robot, else simple.
+    /// scene's robot, else simple (rrt: simple, which only its shortcutting asks). The plan
+    /// records the guidance queried, `none` if nothing was.
     #[arg(long)]
     pub guidance: Option<String>,
     /// A model folder for learned guidance (default: the one under models/ for this robot).
@@ -186,6 +187,7 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
         inputs.push((c, "config"));
     }
     nudge::files::check_output(&args.out, &inputs)?;
+    nudge::files::check_extension(&args.out, "plan", "JSON", &["json"])?;
     let loaded = nudge::open_scene(&args.scene, &overrides)?;
     let scene = loaded.scene.clone();
     let params = planner_params(Some((&args.scene, &scene.planner_defaults)), args.parameters.config.as_ref(), &args.parameters.params, budget)?;
@@ -199,11 +201,16 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     if let Some(p) = problems.first() {
         return Err(nudge::Error::Usage(format!("{}: invalid start state: {p}", args.scene.display())));
     }
-    let sha = plan::sha256_file(&args.scene).map_err(|e| nudge::Error::Io { path: args.scene.clone(), message: e.to_string() })?;
+    // The scene's files hashed before the search, so that an unreadable one fails at once.
+    let provenance = Plan::for_scene(&args.scene, &args.out, overrides.clone(), scene.timestep, scene.start_qpos.clone())?;
     let root = nudge::guidance::default_models_root();
     let guidance_name = match (&args.guidance, &args.models) {
         (Some(g), _) => g.clone(),
         (None, Some(_)) => "learned".to_string(),
+        // rrt's search asks no guidance; only its shortcutting does, with the simple pair
+        // unless told otherwise (as `bench run` does), so that a baseline plan owes nothing
+        // to the learned models.
+        (None, None) if args.algorithm == Algorithm::Rrt => "simple".to_string(),
         (None, None) => nudge::guidance::default_name(&scene, &root).to_string(),
     };
     let threads = match args.threads {
@@ -230,6 +237,14 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
         }
     }
     let guidance = Guidance { name: guidance_name.clone(), generator: generator.as_mut(), policy: policy.as_mut() };
+    // The model folder's files, hashed before the search (a plan records them if it used them).
+    let models = match nudge::guidance::model_folder(&guidance_name, &scene, args.models.as_deref(), &root) {
+        Some(folder) => {
+            let files = nudge::guidance::onnx::model_files(&folder).map_err(|e| nudge::Error::Usage(e.to_string()))?;
+            Some(plan::ModelsUsed { folder: plan::scene_path_for_plan(&folder, &args.out), files })
+        }
+        None => None,
+    };
 
     let stop = Arc::new(AtomicBool::new(false));
     {
@@ -262,14 +277,19 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     let actions: Vec<PlanAction> = result.actions.iter().map(|s| PlanAction::new(s.kind, &s.action, s.settle_steps, &s.end, &names)).collect();
     let mut stats = serde_json::to_value(&result.stats).expect("serialisable");
     stats["params"] = serde_json::to_value(&params).expect("serialisable");
+    // What guided the search, as it ran: `none` when nothing was asked (rrt), and the model
+    // folder with its files' hashes when a learned network was.
+    let guidance_used = nudge::guidance::used_name(&guidance_name, result.stats.generator_queries, result.stats.policy_queries);
+    let models = if guidance_used == "none" { None } else { models };
     let plan = Plan {
         algorithm: args.algorithm.name().into(),
-        guidance: guidance_name,
+        guidance: guidance_used,
         seed: args.seed,
         solved: result.solved,
         stats,
         actions,
-        ..Plan::new(&args.scene, &args.out, sha, overrides, scene.timestep, scene.start_qpos.clone())
+        models,
+        ..provenance
     };
     plan.write(&args.out)?;
     let s = &result.stats;
@@ -282,7 +302,7 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
             if threads == 1 { "" } else { "s" },
             if result.solved { "solved" } else { "not solved" },
             s.iterations,
-            s.stop_reason.name(),
+            super::output::stop_reason_words(s.stop_reason),
             s.propagations,
             s.nodes,
             s.slices,
@@ -318,6 +338,15 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     Ok(if result.solved {
         Outcome::Success
     } else {
-        Outcome::Failure(format!("no solution within the budget ({:?}); wrote the closest approach to {}", s.stop_reason, args.out.display()))
+        Outcome::failure(args.quiet, unsolved_message(s.stop_reason, &args.out))
     })
+}
+
+/// What an unsolved search says: why it stopped, in words, and where the closest approach is.
+fn unsolved_message(reason: planner::StopReason, out: &std::path::Path) -> String {
+    let why = match reason {
+        planner::StopReason::Interrupted => "interrupted (Ctrl-C) before a solution was found".to_string(),
+        other => format!("no solution: {}", super::output::stop_reason_words(other)),
+    };
+    format!("{why}; wrote the closest approach to {}", out.display())
 }

@@ -37,13 +37,13 @@ pub fn run(args: ReplayArgs) -> Result<Outcome, nudge::Error> {
     }
     let report = plan::replay(&plan, &args.plan, &loaded)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("serialisable"));
+        outln!("{}", serde_json::to_string_pretty(&report).expect("serialisable"));
     } else {
-        println!("{:>6}  {:<9} max |qpos - plan|", "action", "kind");
+        outln!("{:>6}  {:<9} max |qpos - plan|", "action", "kind");
         for a in &report.actions {
-            println!("{:>6}  {:<9} {:.3e}", a.index, format!("{:?}", a.kind).to_lowercase(), a.max_qpos_deviation);
+            outln!("{:>6}  {:<9} {:.3e}", a.index, a.kind.name(), a.max_qpos_deviation);
         }
-        println!("largest deviation {:.3e} (tolerance {:.0e}); every target in its goal: {}", report.max_qpos_deviation, REPLAY_TOLERANCE, if report.solved { "yes" } else { "no" });
+        outln!("largest deviation {:.3e} (tolerance {:.0e}); every target in its goal: {}", report.max_qpos_deviation, REPLAY_TOLERANCE, if report.solved { "yes" } else { "no" });
     }
     if !(report.max_qpos_deviation <= REPLAY_TOLERANCE) {
         return Ok(Outcome::Failure(format!("{}: the replay does not reproduce the plan (largest qpos deviation {:.3e})", args.plan.display(), report.max_qpos_deviation)));

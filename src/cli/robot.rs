@@ -130,7 +130,7 @@ fn import(a: ImportArgs) -> Result<Outcome, nudge::Error> {
         }
         counts.iter().map(|(k, n)| format!("{n} {k}")).collect::<Vec<_>>().join(", ")
     };
-    println!(
+    outln!(
         "wrote {} and {}: robot '{}', {} link(s) merged into body 'robot', collision geoms {kinds}, {:.4} kg, footprint {:.3} x {:.3} m, push face at x = {:.4} m, height {:.4} m",
         written.robot.display(),
         written.actuators.display(),
@@ -142,12 +142,12 @@ fn import(a: ImportArgs) -> Result<Outcome, nudge::Error> {
         r.push_face,
         written.height
     );
-    println!(
+    outln!(
         "include it {}; the actuators after <worldbody>",
         if written.top_level { "at the top level of a scene (it brings mesh assets and its own <worldbody>)" } else { "inside <worldbody>" }
     );
     for n in &rigid.notes {
-        println!("note: {n}");
+        outln!("note: {n}");
     }
     Ok(Outcome::Success)
 }

@@ -61,6 +61,7 @@ pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
         inputs.push((c, "config"));
     }
     nudge::files::check_output(&args.out, &inputs)?;
+    nudge::files::check_extension(&args.out, "plan", "JSON", &["json"])?;
     input.check_scene(&args.plan, &scene_path)?;
     let inconsistent = |message: String| nudge::Error::from(plan::PlanError::Inconsistent { path: args.plan.clone(), message });
     let loaded = nudge::open_scene(&scene_path, &input.physics_overrides).map_err(|e| match e {
@@ -112,7 +113,7 @@ pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
     let mut stats = serde_json::to_value(&result.stats).expect("serialisable");
     stats["params"] = serde_json::to_value(&params).expect("serialisable");
     stats["shortcut_of"] = serde_json::Value::String(args.plan.display().to_string());
-    let sha = plan::sha256_file(&scene_path).map_err(|e| nudge::Error::Io { path: scene_path.clone(), message: e.to_string() })?;
+    let provenance = Plan::for_scene(&scene_path, &args.out, input.physics_overrides.clone(), scene.timestep, scene.start_qpos.clone())?;
     let out = Plan {
         algorithm: input.algorithm.clone(),
         guidance: input.guidance.clone(),
@@ -120,7 +121,8 @@ pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
         solved: true,
         stats,
         actions: result.actions.iter().map(|s| PlanAction::new(s.kind, &s.action, s.settle_steps, &s.end, &names)).collect(),
-        ..Plan::new(&scene_path, &args.out, sha, input.physics_overrides.clone(), scene.timestep, scene.start_qpos.clone())
+        models: input.models.clone(),
+        ..provenance
     };
     out.write(&args.out)?;
     if !args.quiet {

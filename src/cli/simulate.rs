@@ -46,12 +46,14 @@ fn parse_action(text: &str, limits: &[[f64; 2]; 3]) -> Result<([f64; 3], f64), n
 
 pub fn run(args: SimulateArgs) -> Result<Outcome, nudge::Error> {
     nudge::files::check_output(&args.out, &[(&args.scene, "scene")])?;
+    nudge::files::check_extension(&args.out, "plan", "JSON", &["json"])?;
     let overrides = args.physics.overrides()?;
     let settings = args.physics.settings()?;
     let loaded = nudge::open_scene(&args.scene, &overrides)?;
     let scene = loaded.scene.clone();
     let parsed: Vec<_> = args.actions.iter().map(|a| parse_action(a, &scene.robot.velocity_limits)).collect::<Result<_, _>>()?;
-    let sha = plan::sha256_file(&args.scene).map_err(|e| nudge::Error::Io { path: args.scene.clone(), message: e.to_string() })?;
+    // Hashed before the simulation, so that an unreadable include fails before any work.
+    let provenance = Plan::for_scene(&args.scene, &args.out, overrides.clone(), loaded.scene.timestep, scene.start_qpos.clone())?;
 
     let mut sim = MujocoPropagator::new(&loaded, settings);
     let mut state = sim.start_state(&scene.start_qpos);
@@ -65,7 +67,8 @@ pub fn run(args: SimulateArgs) -> Result<Outcome, nudge::Error> {
             Ok(end) => {
                 let kind = if plan::objects_moved(&state.objects, &end.objects) { ActionKind::Transfer } else { ActionKind::Transit };
                 eprintln!(
-                    "action {i}: {kind:?} ctrl ({:.3}, {:.3}, {:.3}) for {} + {} settle steps; robot at ({:.3}, {:.3}, {:.3})",
+                    "action {i}: {} ctrl ({:.3}, {:.3}, {:.3}) for {} + {} settle steps; robot at ({:.3}, {:.3}, {:.3})",
+                    kind.name(),
                     ctrl[0], ctrl[1], ctrl[2], p.push_steps, p.settle_steps, end.robot.x, end.robot.y, end.robot.yaw
                 );
                 actions.push(PlanAction::new(kind, &action, p.settle_steps, &end, &names));
@@ -87,7 +90,8 @@ pub fn run(args: SimulateArgs) -> Result<Outcome, nudge::Error> {
             "mj_steps": sim.counters.mj_steps,
         }),
         actions,
-        ..Plan::new(&args.scene, &args.out, sha, overrides, sim.timestep(), scene.start_qpos.clone())
+        timestep: sim.timestep(),
+        ..provenance
     };
     plan.write(&args.out)?;
     eprintln!("wrote {} ({} actions, {})", args.out.display(), plan.actions.len(), if solved { "every target in its goal" } else { "not every target in its goal" });

@@ -159,6 +159,31 @@ pub fn build(name: &str, scene: &Scene, models: Option<&std::path::Path>, models
     Ok((generator, policy))
 }
 
+/// The model folder the named guidance loads its networks from: `models` when given, else the
+/// folder under `models_root` trained for the scene's robot; `None` for guidance with no
+/// learned half (`simple`) or an unknown name.
+pub fn model_folder(name: &str, scene: &Scene, models: Option<&std::path::Path>, models_root: &std::path::Path) -> Option<std::path::PathBuf> {
+    let (generator, policy) = parse_name(name).ok()?;
+    if generator == "simple" && policy == "simple" {
+        return None;
+    }
+    match models {
+        Some(d) => Some(d.to_path_buf()),
+        None => onnx::find_for_robot(models_root, scene),
+    }
+}
+
+/// The guidance a finished search used, for its plan: `name` when the search asked the
+/// generator or the policy anything, else `none` (rrt asks neither, nor does a search that
+/// never needed a transfer).
+pub fn used_name(name: &str, generator_queries: u64, policy_queries: u64) -> String {
+    if generator_queries + policy_queries == 0 {
+        "none".to_string()
+    } else {
+        name.to_string()
+    }
+}
+
 /// What a user should know about the named guidance on this scene: one line per object that
 /// lies outside the learned model's training range (and so gets the simple pair where the
 /// guidance says `learned`). Empty when neither half is `learned`, or when the model cannot be

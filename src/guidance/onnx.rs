@@ -753,3 +753,31 @@ mod tests {
         assert!(e.contains("model.json") && e.contains("max_translation_m"), "{e}");
     }
 }
+
+/// model.json of a model folder and every network file it lists (`files.*.file`), each with
+/// the sha256 of its bytes, paths relative to the folder: what a plan records of the models
+/// that guided it.
+///
+/// # Errors
+/// model.json cannot be read or is malformed, or a file it lists cannot be read.
+pub fn model_files(dir: &Path) -> Result<Vec<crate::scene::SceneFile>, ModelError> {
+    let (_, json) = read_info(dir)?;
+    let path = dir.join("model.json");
+    let mut names = vec!["model.json".to_string()];
+    if let Some(files) = json.get("files").and_then(|f| f.as_object()) {
+        for spec in files.values() {
+            if let Some(file) = spec.get("file").and_then(|f| f.as_str()) {
+                if !names.iter().any(|n| n == file) {
+                    names.push(file.to_string());
+                }
+            }
+        }
+    }
+    names
+        .into_iter()
+        .map(|file| {
+            let sha256 = crate::plan::sha256_file(&dir.join(&file)).map_err(|e| invalid(&path, format!("cannot read {file}, which it lists: {e}")))?;
+            Ok(crate::scene::SceneFile { file, sha256 })
+        })
+        .collect()
+}

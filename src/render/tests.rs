@@ -44,6 +44,8 @@ fn plan_of(loaded: &LoadedScene, scene_file: &str, actions: &[([f64; 3], f64)]) 
         stats: serde_json::json!({}),
         start_qpos: scene.start_qpos.clone(),
         actions: out,
+        scene_includes: nudge_scene_includes(scene_file),
+        models: None,
     }
 }
 
@@ -332,4 +334,8 @@ fn every_obstacle_shape_is_drawn_by_its_true_footprint() {
     assert!(group(&svg, "objects").contains(&palette::MOVABLE.hex()));
     assert!(svg.contains(">Movable object</text>") && svg.contains(">Static obstacle</text>"));
     render_scene(&loaded, &temp("shapes.png"), &RenderOptions::default()).unwrap();
+}
+
+fn nudge_scene_includes(scene_file: &str) -> Vec<crate::scene::SceneFile> {
+    crate::scene::included_files(Path::new(scene_file)).expect("the scene's includes are readable")
 }

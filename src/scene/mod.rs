@@ -2,10 +2,12 @@
 //! obstacles, goals, workspace and start state, per the nudge scene conventions (version 1).
 
 mod error;
+mod includes;
 pub mod mjcf;
 mod region;
 
 pub use error::SceneError;
+pub use includes::{included_files, SceneFile};
 pub use region::Region;
 
 use crate::geometry::{yaw_of_quat, Pose2};
