@@ -55,7 +55,7 @@ fn strings(args: &[&str]) -> Vec<String> {
 /// The arguments of `nudge bench run` on push_one with the tests' budgets; `extra` flags
 /// replace those of the same name (clap refuses a flag given twice) or are added.
 fn run_args(records: &Path, trials: u32, threads: usize, extra: &[&str]) -> Vec<String> {
-    let mut a = strings(&["bench", "run", "--scenes", &scene(), "--configs", CONFIGS, "--iterations", ITERATIONS, "--time-cap", "0", "--seed", "7", "--quiet"]);
+    let mut a = strings(&["bench", "run", "--scenes", &scene(), "--configs", CONFIGS, "--iterations", ITERATIONS, "--time-cap", "0", "--seed", "7"]);
     a.extend(strings(&["--trials", &trials.to_string(), "--threads", &threads.to_string(), "--records", &records.display().to_string()]));
     let mut i = 0;
     while i < extra.len() {
