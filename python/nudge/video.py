@@ -19,7 +19,7 @@ from .physics import load_model, run_action, start_data
 from .plan import Plan, PlanError, load_plan
 
 
-def workspace_camera(model: mujoco.MjModel, data: mujoco.MjData, aspect: float, azimuth: float = 90.0, elevation: float = -50.0) -> mujoco.MjvCamera:
+def workspace_camera(model: mujoco.MjModel, data: mujoco.MjData, aspect: float, azimuth: float = 90.0, elevation: float = -45.0) -> mujoco.MjvCamera:
     """A free camera looking at the centre of the `workspace` site from `elevation` degrees
     above the table, far enough that the workspace rectangle fills the picture."""
     cam = mujoco.MjvCamera()
@@ -33,13 +33,12 @@ def workspace_camera(model: mujoco.MjModel, data: mujoco.MjData, aspect: float, 
         half = np.array([model.stat.extent, model.stat.extent]) / 2
     cam.lookat[:] = [center[0], center[1], 0.0]
     fovy = math.radians(model.vis.global_.fovy)
-    # Seen from the camera, the workspace's x extent spans the picture's width, its y extent
+    # Seen from the camera, one extent of the workspace spans the picture's width, the other
     # (foreshortened by the elevation) its height; the larger need sets the distance.
-    across = half[0] if abs(math.sin(math.radians(azimuth))) > 0.5 else half[1]
-    deep = half[1] if across is half[0] else half[0]
+    across, deep = (half[0], half[1]) if abs(math.sin(math.radians(azimuth))) > 0.5 else (half[1], half[0])
     need_w = across / (math.tan(fovy / 2) * aspect)
     need_h = deep * abs(math.sin(math.radians(elevation))) / math.tan(fovy / 2)
-    cam.distance = 1.15 * max(need_w, need_h) + deep * abs(math.cos(math.radians(elevation)))
+    cam.distance = 1.08 * max(need_w, need_h)
     cam.azimuth = azimuth
     cam.elevation = elevation
     return cam

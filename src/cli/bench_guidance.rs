@@ -17,6 +17,7 @@ pub struct BenchGuidanceArgs {
     /// Timed calls per guidance, query and batch size (after a warm-up of a tenth of them); the default takes about 1.5 s for the shipped gripper model.
     #[arg(long, default_value_t = 250)]
     pub queries: usize,
+    /// The random seed of the conditions (the same seed times the same queries).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Print JSON instead of a Markdown table.

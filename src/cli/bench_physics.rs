@@ -13,6 +13,7 @@ pub struct BenchPhysicsArgs {
     /// Times each action is run (alternating propagate and bare steps).
     #[arg(long, default_value_t = 3)]
     pub rounds: usize,
+    /// The random seed of the actions (the same seed runs the same actions).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Print JSON lines instead of a table.

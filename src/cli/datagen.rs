@@ -21,6 +21,7 @@ pub struct DatagenArgs {
     /// Number of interactions.
     #[arg(long, default_value_t = 200_000)]
     pub samples: usize,
+    /// The random seed; the same seed and settings give the same file on any thread count.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Worker threads (default: all cores). The file does not depend on it.

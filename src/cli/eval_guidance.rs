@@ -18,6 +18,7 @@ pub struct EvalArgs {
     /// Attempts per object class.
     #[arg(long, default_value_t = 100)]
     pub attempts: usize,
+    /// The random seed of the attempts and of the picture's samples.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Write Fig. 2a (generated robot poses for a desired push) to this SVG file (.svg).

@@ -56,7 +56,7 @@ pub struct PlanArgs {
 /// Planner parameters from a file and from the command line (`plan`, `shortcut`).
 #[derive(Args, Debug)]
 pub struct ParamArgs {
-    /// A TOML file of planner parameters (README, "Planner parameters").
+    /// A TOML file of planner parameters (docs/planning.md, "Planner parameters").
     #[arg(long)]
     pub config: Option<PathBuf>,
     /// One planner parameter, KEY=VALUE (repeatable; overrides --config), for example
