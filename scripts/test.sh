@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test of nudge: set-up (idempotent), the Rust unit and integration tests, the
-# Python training pipeline's self-test, and the learned-guidance chain's smoke test.
+# Python package's tests (pytest), the Python training pipeline's self-test, and the
+# learned-guidance chain's smoke test.
 # Exit code 0 only if all pass.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,6 +18,9 @@ stop_test_cluster() {
 trap stop_test_cluster EXIT
 scripts/setup.sh
 cargo build --release --locked
+# The Python package (python/): the README's snippet, replays, overrides, 3-D frames. No cache
+# folder is left in the checkout.
+.venv/bin/python -m pytest -q -p no:cacheprovider python/tests
 .venv/bin/python train/test_pipeline.py
 scripts/smoke_learned.sh
 # Last, so that the closing lines are cargo's test summary (--all-targets: there are no doc
