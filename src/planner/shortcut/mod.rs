@@ -281,27 +281,35 @@ pub fn shortcut_with(search: &mut Search, passes: &[Shortcutter], start: &RestSt
     stats.budget_steps += budget_steps;
     search.propagation_cap = Some(budget.until_steps);
     const MAX_ROUNDS: usize = 4;
+    const MAX_REPEATS: usize = 8;
     for _round in 0..MAX_ROUNDS {
         let mut changed = false;
         for &pass in passes {
-            if budget.exhausted(search) || actions.is_empty() {
-                break;
-            }
-            let before = actions.len();
-            let (tried, took) = match pass {
-                Shortcutter::Carry => {
-                    let mut share = budget.share(search, CARRY_SHARE);
-                    let r = carry::run(search, start, &mut actions, &mut share);
-                    budget.wall_cap_hit |= share.wall_cap_hit;
-                    r
+            // Each pass runs again on its own output while it improves it: a carry pass
+            // re-synthesises along the object paths of the plan it gets, so the next carry sees
+            // straighter paths (slalom: 76 -> 26 -> 20 -> 18 -> 12 actions), while another pass
+            // in between (naive's robot-only steering) can leave paths that no carry improves.
+            for _repeat in 0..MAX_REPEATS {
+                if budget.exhausted(search) || actions.is_empty() {
+                    break;
                 }
-                Shortcutter::Steer => jump::run(search, start, &mut actions, jump::Connector::Steer, &mut budget),
-                Shortcutter::Oracle => jump::run(search, start, &mut actions, jump::Connector::Oracle, &mut budget),
-                Shortcutter::Naive => naive::run(search, start, &mut actions, &mut budget),
-            };
-            add(&mut stats.attempts, pass.name(), tried);
-            add(&mut stats.accepted, pass.name(), took);
-            if took > 0 {
+                let before = actions.len();
+                let (tried, took) = match pass {
+                    Shortcutter::Carry => {
+                        let mut share = budget.share(search, CARRY_SHARE);
+                        let r = carry::run(search, start, &mut actions, &mut share);
+                        budget.wall_cap_hit |= share.wall_cap_hit;
+                        r
+                    }
+                    Shortcutter::Steer => jump::run(search, start, &mut actions, jump::Connector::Steer, &mut budget),
+                    Shortcutter::Oracle => jump::run(search, start, &mut actions, jump::Connector::Oracle, &mut budget),
+                    Shortcutter::Naive => naive::run(search, start, &mut actions, &mut budget),
+                };
+                add(&mut stats.attempts, pass.name(), tried);
+                add(&mut stats.accepted, pass.name(), took);
+                if took == 0 {
+                    break;
+                }
                 changed = true;
                 progress.message(&format!("shortcut ({}): {} -> {} actions", pass.name(), before, actions.len()));
             }
