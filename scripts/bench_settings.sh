@@ -7,6 +7,8 @@
 # Wall-clock milliseconds per iteration are printed for scale (a step at another timestep or
 # with another integrator does not cost the same). Raw records: results/settings/<variant>.jsonl.
 #   scripts/bench_settings.sh [TRIALS] [ITERATIONS] [SCENE...]
+# results/settings/ holds committed records (BENCHMARKS.md's table is made from them): the script
+# refuses to replace them unless NUDGE_OVERWRITE_SETTINGS=1 is set, and says so before any work.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 trials="${1:-8}"
@@ -22,6 +24,10 @@ variants=(
     "timestep_0.004|--timestep 0.004"
     "integrator_euler|--integrator euler"
 )
+if compgen -G "results/settings/*.jsonl" > /dev/null && [[ "${NUDGE_OVERWRITE_SETTINGS:-}" != 1 ]]; then
+    echo "scripts/bench_settings.sh: results/settings/ holds the committed records of BENCHMARKS.md; set NUDGE_OVERWRITE_SETTINGS=1 to replace them" >&2
+    exit 2
+fi
 cargo build --release --locked --quiet
 rm -rf results/settings
 mkdir -p results/settings
