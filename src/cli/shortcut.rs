@@ -113,6 +113,9 @@ pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
     let mut stats = serde_json::to_value(&result.stats).expect("serialisable");
     stats["params"] = serde_json::to_value(&params).expect("serialisable");
     stats["shortcut_of"] = serde_json::Value::String(args.plan.display().to_string());
+    // The plan keeps the search's algorithm, guidance and models; what shortcutting asked is here.
+    let asked = |key: &str| stats.get(key).and_then(|v| v.as_u64()).unwrap_or(0);
+    stats["shortcut_guidance"] = serde_json::Value::String(nudge::guidance::used_name(&guidance_name, asked("generator_queries"), asked("policy_queries")));
     let provenance = Plan::for_scene(&scene_path, &args.out, input.physics_overrides.clone(), scene.timestep, scene.start_qpos.clone())?;
     let out = Plan {
         algorithm: input.algorithm.clone(),

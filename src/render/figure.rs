@@ -139,11 +139,7 @@ impl<'a> Figure<'a> {
         for o in scene.objects.iter() {
             let Some(goal) = &o.goal else { continue };
             d.plot("goals", region_shape(v, goal), Style::filled_outlined(palette::TARGET.alpha(palette::GOAL_OPACITY), goal_stroke(line)));
-            let (lo, hi) = goal.bounds();
-            let f = 0.68 * self.layout.font;
-            let below = v.px([(lo[0] + hi[0]) / 2.0, lo[1]]);
-            let plot_bottom = v.origin[1] + v.height_px();
-            let at = if below[1] + 1.2 * f < plot_bottom { [below[0], below[1] + 1.05 * f] } else { [below[0], v.px([0.0, hi[1]])[1] - 0.35 * f] };
+            let (at, f) = self.goal_label_at(goal);
             d.plot(
                 "goal-labels",
                 Shape::Text { at, text: format!("goal: {}", o.name), size: f, anchor: Anchor::Middle, bold: false },
@@ -157,6 +153,70 @@ impl<'a> Figure<'a> {
         }
     }
 
+    /// Where a goal's label goes (its baseline centre, px) and its font size: under the goal,
+    /// above it at the bottom of the plot.
+    fn goal_label_at(&self, goal: &Region) -> ([f64; 2], f64) {
+        let v = &self.layout.view;
+        let (lo, hi) = goal.bounds();
+        let f = 0.68 * self.layout.font;
+        let below = v.px([(lo[0] + hi[0]) / 2.0, lo[1]]);
+        let plot_bottom = v.origin[1] + v.height_px();
+        let at = if below[1] + 1.2 * f < plot_bottom { [below[0], below[1] + 1.05 * f] } else { [below[0], v.px([0.0, hi[1]])[1] - 0.35 * f] };
+        (at, f)
+    }
+
+    /// The objects' names, drawn after the robot so that it never hides them, each under its
+    /// object, else above it, else to its right, whichever first overlaps no goal label, no
+    /// label already placed and not the robot.
+    fn draw_object_labels(&self, d: &mut Drawing, poses: &[Pose2], robot: &Pose2) {
+        let v = &self.layout.view;
+        // Text boxes as (min, max) corners in px; a glyph is about 0.6 em wide.
+        let text_box = |at: [f64; 2], text: &str, f: f64| -> ([f64; 2], [f64; 2]) {
+            let w = 0.6 * f * text.chars().count() as f64;
+            ([at[0] - w / 2.0, at[1] - 0.8 * f], [at[0] + w / 2.0, at[1] + 0.25 * f])
+        };
+        let overlap = |a: &([f64; 2], [f64; 2]), b: &([f64; 2], [f64; 2])| a.0[0] < b.1[0] && b.0[0] < a.1[0] && a.0[1] < b.1[1] && b.0[1] < a.1[1];
+        let px_box = |(lo, hi): ([f64; 2], [f64; 2])| {
+            let (a, b) = (v.px(lo), v.px(hi));
+            ([a[0].min(b[0]), a[1].min(b[1])], [a[0].max(b[0]), a[1].max(b[1])])
+        };
+        let mut taken: Vec<([f64; 2], [f64; 2])> = self
+            .scene
+            .objects
+            .iter()
+            .filter_map(|o| o.goal.as_ref().map(|g| (g, format!("goal: {}", o.name))))
+            .map(|(g, text)| {
+                let (at, f) = self.goal_label_at(g);
+                text_box(at, &text, f)
+            })
+            .collect();
+        taken.extend(self.shapes.robot.iter().map(|f| px_box(f.placed(robot).bounds())));
+        let plot_bottom = v.origin[1] + v.height_px();
+        for (i, pose) in poses.iter().enumerate() {
+            let placed: Vec<Footprint> = self.shapes.objects[i].iter().map(|f| f.placed(pose)).collect();
+            if placed.is_empty() {
+                continue;
+            }
+            let (lo, hi) = placed.iter().map(Footprint::bounds).fold(([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]), |(lo, hi), (a, b)| {
+                ([lo[0].min(a[0]), lo[1].min(a[1])], [hi[0].max(b[0]), hi[1].max(b[1])])
+            });
+            let f = 0.62 * self.layout.font;
+            let name = &self.scene.objects[i].name;
+            let below = v.px([(lo[0] + hi[0]) / 2.0, lo[1]]);
+            let above = [below[0], v.px([0.0, hi[1]])[1] - 0.4 * f];
+            let right = [v.px([hi[0], 0.0])[0] + 0.4 * f + 0.3 * f * name.chars().count() as f64, v.px([0.0, (lo[1] + hi[1]) / 2.0])[1] + 0.3 * f];
+            let mut candidates = Vec::new();
+            if below[1] + 1.3 * f < plot_bottom {
+                candidates.push([below[0], below[1] + 1.1 * f]);
+            }
+            candidates.extend([above, right]);
+            let at = candidates.iter().copied().find(|&at| !taken.iter().any(|t| overlap(&text_box(at, name, f), t))).unwrap_or(candidates[0]);
+            taken.push(text_box(at, name, f));
+            let c = object_color(self.scene, i);
+            d.plot("object-labels", Shape::Text { at, text: name.clone(), size: f, anchor: Anchor::Middle, bold: false }, label_style(c.shade(0.5), f));
+        }
+    }
+
     fn draw_object(&self, d: &mut Drawing, i: usize, pose: &Pose2, look: Look) {
         let (v, line) = (&self.layout.view, self.layout.line);
         let c = object_color(self.scene, i);
@@ -167,18 +227,6 @@ impl<'a> Figure<'a> {
         let placed: Vec<Footprint> = self.shapes.objects[i].iter().map(|f| f.placed(pose)).collect();
         for f in &placed {
             d.plot(layer, footprint_shape(v, f), style.clone());
-        }
-        if look == Look::Solid && !placed.is_empty() {
-            // The name under the object (above it at the bottom of the plot).
-            let (lo, hi) = placed.iter().map(Footprint::bounds).fold(([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]), |(lo, hi), (a, b)| {
-                ([lo[0].min(a[0]), lo[1].min(a[1])], [hi[0].max(b[0]), hi[1].max(b[1])])
-            });
-            let f = 0.62 * self.layout.font;
-            let below = v.px([(lo[0] + hi[0]) / 2.0, lo[1]]);
-            let plot_bottom = v.origin[1] + v.height_px();
-            let at = if below[1] + 1.3 * f < plot_bottom { [below[0], below[1] + 1.1 * f] } else { [below[0], v.px([0.0, hi[1]])[1] - 0.4 * f] };
-            let name = &self.scene.objects[i].name;
-            d.plot("object-labels", Shape::Text { at, text: name.clone(), size: f, anchor: Anchor::Middle, bold: false }, label_style(c.shade(0.5), f));
         }
     }
 
@@ -273,10 +321,13 @@ pub fn scene_picture(loaded: &LoadedScene, qpos: &[f64], opts: &RenderOptions) -
     let fig = Figure::with_entries(loaded, opts, Vec::new(), false);
     let mut d = fig.canvas();
     fig.draw_static(&mut d);
-    for (i, o) in fig.scene.objects.iter().enumerate() {
-        fig.draw_object(&mut d, i, &o.pose_from_qpos(qpos), Look::Solid);
+    let poses: Vec<Pose2> = fig.scene.objects.iter().map(|o| o.pose_from_qpos(qpos)).collect();
+    for (i, p) in poses.iter().enumerate() {
+        fig.draw_object(&mut d, i, p, Look::Solid);
     }
-    fig.draw_robot(&mut d, &fig.scene.robot_pose(qpos), Look::Solid);
+    let robot = fig.scene.robot_pose(qpos);
+    fig.draw_robot(&mut d, &robot, Look::Solid);
+    fig.draw_object_labels(&mut d, &poses, &robot);
     fig.finish(&mut d, None);
     d
 }
@@ -289,20 +340,6 @@ pub fn plan_picture(loaded: &LoadedScene, plan: &Plan, opts: &RenderOptions) -> 
     let scene: &Scene = &loaded.scene;
     let line = super::layout::line_width(opts.width_px);
     let kinds: Vec<ActionKind> = plan.actions.iter().map(|a| a.kind).collect();
-    let mut extra = Vec::new();
-    if !plan.actions.is_empty() {
-        extra.push(neutral_faded(line));
-    }
-    if plan.actions.len() > 1 {
-        extra.push(LegendEntry::area("Rest poses", None, Some(Stroke::solid(palette::TEXT_MUTED, 0.8 * line))));
-    }
-    for k in kinds_of(plan) {
-        extra.push(LegendEntry::line(kind_label(k), kind_stroke(k, line)));
-    }
-    let fig = Figure::with_entries(loaded, opts, extra, false);
-    let mut d = fig.canvas();
-    fig.draw_static(&mut d);
-
     let states: Vec<&[f64]> = std::iter::once(plan.start_qpos.as_slice()).chain(plan.actions.iter().map(|a| a.qpos.as_slice())).collect();
     let robot: Vec<Pose2> = states.iter().map(|q| scene.robot_pose(q)).collect();
     let objects: Vec<Vec<Pose2>> = states.iter().map(|q| scene.object_poses(q)).collect();
@@ -310,6 +347,39 @@ pub fn plan_picture(loaded: &LoadedScene, plan: &Plan, opts: &RenderOptions) -> 
     let moved: Vec<bool> = (0..scene.objects.len())
         .map(|i| objects.iter().any(|o| crate::plan::objects_moved(std::slice::from_ref(&first[i]), std::slice::from_ref(&o[i]))))
         .collect();
+    // Each moved object's path has a colour of its own, named in the legend.
+    let path_colors: Vec<Option<Color>> = {
+        let mut k = 0;
+        moved.iter().map(|&m| m.then(|| { k += 1; palette::PATHS[(k - 1) % palette::PATHS.len()] })).collect()
+    };
+
+    let mut extra = Vec::new();
+    if !plan.solved && !plan.actions.is_empty() {
+        extra.push(LegendEntry::area("NOT SOLVED: the closest approach", Some(palette::UNSOLVED), None));
+    }
+    if !plan.actions.is_empty() {
+        extra.push(neutral_faded(line));
+    }
+    if plan.actions.len() > 1 {
+        // The outlines take the colour of the action that ended there.
+        let common = kinds_of(plan).into_iter().max_by_key(|k| kinds.iter().filter(|x| *x == k).count()).unwrap_or(ActionKind::Transfer);
+        extra.push(LegendEntry::area("Robot rest poses", None, Some(Stroke::solid(kind_stroke(common, line).color.alpha(0.8), 0.8 * line))));
+    }
+    for k in kinds_of(plan) {
+        extra.push(LegendEntry::line(kind_label(k), kind_stroke(k, line)));
+    }
+    let named_paths = path_colors.iter().flatten().count();
+    for (i, c) in path_colors.iter().enumerate() {
+        if let Some(c) = c.filter(|_| named_paths <= palette::PATHS.len()) {
+            extra.push(LegendEntry::line(&format!("Path of {}", scene.objects[i].name), Stroke::solid(c.alpha(0.85), 0.9 * line)));
+        }
+    }
+    if named_paths > palette::PATHS.len() {
+        extra.push(LegendEntry::line("Object paths", Stroke::solid(palette::PATHS[0].alpha(0.85), 0.9 * line)));
+    }
+    let fig = Figure::with_entries(loaded, opts, extra, false);
+    let mut d = fig.canvas();
+    fig.draw_static(&mut d);
 
     for i in 0..scene.objects.len() {
         if moved[i] {
@@ -323,9 +393,8 @@ pub fn plan_picture(loaded: &LoadedScene, plan: &Plan, opts: &RenderOptions) -> 
     // The objects' centres through the rest states.
     let v = &fig.layout.view;
     for i in 0..scene.objects.len() {
-        if moved[i] {
+        if let Some(c) = path_colors[i] {
             let pts: Vec<[f64; 2]> = objects.iter().map(|o| v.px([o[i].x, o[i].y])).collect();
-            let c = object_color(scene, i).shade(0.25);
             d.plot("object-paths", Shape::Polyline(pts), Style::stroke(Stroke::solid(c.alpha(0.85), 0.9 * line)));
         }
     }
@@ -339,6 +408,7 @@ pub fn plan_picture(loaded: &LoadedScene, plan: &Plan, opts: &RenderOptions) -> 
         fig.draw_object(&mut d, i, pose, Look::Solid);
     }
     fig.draw_robot(&mut d, &robot[robot.len() - 1], Look::Solid);
+    fig.draw_object_labels(&mut d, last, &robot[robot.len() - 1]);
     fig.finish(&mut d, None);
     d
 }
@@ -373,10 +443,13 @@ impl<'a> Animation<'a> {
     /// The frame for the state `qpos`, with `clock` in the top strip.
     pub fn frame(&self, qpos: &[f64], clock: &str) -> Drawing {
         let mut d = self.base.clone();
-        for (i, o) in self.fig.scene.objects.iter().enumerate() {
-            self.fig.draw_object(&mut d, i, &o.pose_from_qpos(qpos), Look::Solid);
+        let poses: Vec<Pose2> = self.fig.scene.objects.iter().map(|o| o.pose_from_qpos(qpos)).collect();
+        for (i, p) in poses.iter().enumerate() {
+            self.fig.draw_object(&mut d, i, p, Look::Solid);
         }
-        self.fig.draw_robot(&mut d, &self.fig.scene.robot_pose(qpos), Look::Solid);
+        let robot = self.fig.scene.robot_pose(qpos);
+        self.fig.draw_robot(&mut d, &robot, Look::Solid);
+        self.fig.draw_object_labels(&mut d, &poses, &robot);
         self.fig.finish(&mut d, Some(clock));
         d
     }

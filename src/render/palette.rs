@@ -17,6 +17,17 @@ pub const TRANSIT: Color = Color::rgb(0xE6, 0x9F, 0x00);
 pub const TRANSFER: Color = Color::rgb(0xCC, 0x79, 0xA7);
 /// Near black: random actions, drawn dotted.
 pub const RANDOM: Color = Color::rgb(0x33, 0x33, 0x33);
+/// The mark of an unsolved plan.
+pub const UNSOLVED: Color = Color::rgb(0xC0, 0x1C, 0x28);
+/// One colour per object path (cycled): dark, distinct from each other and from the kinds'.
+pub const PATHS: [Color; 6] = [
+    Color::rgb(0x00, 0x5E, 0x45),
+    Color::rgb(0x56, 0x3D, 0x7C),
+    Color::rgb(0x8C, 0x51, 0x0A),
+    Color::rgb(0x1F, 0x4E, 0x79),
+    Color::rgb(0x7A, 0x1F, 0x3D),
+    Color::rgb(0x4D, 0x4D, 0x4D),
+];
 
 pub const BACKGROUND: Color = Color::WHITE;
 /// Inside of the workspace.

@@ -339,3 +339,21 @@ fn every_obstacle_shape_is_drawn_by_its_true_footprint() {
 fn nudge_scene_includes(scene_file: &str) -> Vec<crate::scene::SceneFile> {
     crate::scene::included_files(Path::new(scene_file)).expect("the scene's includes are readable")
 }
+
+#[test]
+fn a_plan_picture_names_each_object_path_marks_an_unsolved_plan_and_colours_rest_poses() {
+    let loaded = load("scenes/push_one.xml");
+    let plan = push_one_plan(&loaded);
+    assert!(!plan.solved, "two pushes do not reach push_one's goal");
+    let svg = svg::to_svg(&figure::plan_picture(&loaded, &plan, &RenderOptions::default()));
+    assert!(svg.contains(">NOT SOLVED: the closest approach</text>"), "{svg}");
+    assert!(svg.contains(">Path of box</text>"), "{svg}");
+    assert!(group(&svg, "object-paths").contains(&palette::PATHS[0].hex()), "the box's path in its legend colour");
+    // The rest-pose outlines and their legend swatch share the action kind's colour, not grey.
+    assert!(svg.contains(">Robot rest poses</text>"));
+    assert!(!group(&svg, "legend").contains(&palette::TEXT_MUTED.hex()), "{}", group(&svg, "legend"));
+    // A solved plan carries no mark.
+    let solved = Plan { solved: true, ..plan };
+    let svg = svg::to_svg(&figure::plan_picture(&loaded, &solved, &RenderOptions::default()));
+    assert!(!svg.contains("NOT SOLVED"));
+}
