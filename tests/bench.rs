@@ -324,7 +324,7 @@ fn ctrl_c_keeps_the_finished_trials_and_resume_reruns_the_interrupted_ones() {
     let interrupted = kept.len() - finished.len();
     if finished.len() < TRIALS as usize {
         assert_eq!(out.code, 1, "an interrupted run exits 1: {out:?}");
-        assert!(out.stderr.contains("interrupted; the finished trials are recorded"), "{out:?}");
+        assert!(out.stderr.contains("interrupted (Ctrl-C); the finished trials are recorded"), "{out:?}");
     }
     assert!(!finished.is_empty(), "the first trial finished before the signal");
     let want: Vec<Value> = r.records.iter().filter(|x| x["configuration"] == "rrt").cloned().collect();

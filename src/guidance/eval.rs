@@ -184,11 +184,23 @@ pub fn table(rows: &[EvalRow]) -> String {
 }
 
 /// Fig. 2a: generated robot poses around an object (at the origin) for a desired push along
-/// +x, coloured by orientation, one panel per generator. SVG text.
+/// +x, coloured by orientation, one panel per generator. The scale fits every sample inside its
+/// panel; each panel has a scale bar, and a key below says what colour and tick mean. SVG text.
 pub fn figure_2a(panels: &[(String, Vec<Pose2>)], half: [f64; 2], push: f64) -> String {
-    let (w, h, scale) = (360.0, 360.0, 600.0);
-    let mut s = format!(r#"<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{}" viewBox="0 0 {} {}" font-family="Helvetica, Arial, sans-serif">"#, w * panels.len() as f64, h + 40.0, w * panels.len() as f64, h + 40.0);
+    let (w, h) = (360.0, 360.0);
+    let tick = 0.025;
+    // The farthest thing drawn from the object, in metres, sets the scale (at most 600 px/m).
+    let reach = panels
+        .iter()
+        .flat_map(|(_, poses)| poses.iter())
+        .filter(|p| p.x.is_finite() && p.y.is_finite())
+        .map(|p| p.x.abs().max(p.y.abs()) + tick)
+        .fold(push.max(half[0]).max(half[1]), f64::max);
+    let scale = ((w / 2.0 - 14.0) / reach).min(600.0);
+    let mut s = format!(r#"<svg xmlns="http://www.w3.org/2000/svg" width="{}" height="{}" viewBox="0 0 {} {}" font-family="Helvetica, Arial, sans-serif">"#, w * panels.len() as f64, h + 44.0, w * panels.len() as f64, h + 44.0);
     s += r#"<rect width="100%" height="100%" fill="white"/>"#;
+    // A scale bar of a round length near a fifth of the panel.
+    let bar_m = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0].into_iter().rev().find(|&m| m * scale <= 0.3 * w).unwrap_or(0.01);
     for (i, (title, poses)) in panels.iter().enumerate() {
         let (ox, oy) = (w * i as f64 + w / 2.0, h / 2.0 + 20.0);
         let px = |x: f64, y: f64| (ox + scale * x, oy - scale * y);
@@ -202,14 +214,65 @@ pub fn figure_2a(panels: &[(String, Vec<Pose2>)], half: [f64; 2], push: f64) -> 
         for p in poses {
             let hue = (p.yaw.to_degrees() + 360.0) % 360.0;
             let (x, y) = px(p.x, p.y);
-            let (tx, ty) = px(p.x + 0.025 * p.yaw.cos(), p.y + 0.025 * p.yaw.sin());
-            s += &format!(r#"<line x1="{x:.1}" y1="{y:.1}" x2="{tx:.1}" y2="{ty:.1}" stroke="hsl({hue:.0},80%,40%)" stroke-width="1"/><circle cx="{x:.1}" cy="{y:.1}" r="2.2" fill="hsl({hue:.0},80%,45%)"/>"#);
+            let (tx, ty) = px(p.x + tick * p.yaw.cos(), p.y + tick * p.yaw.sin());
+            s += &format!(r#"<line x1="{x:.1}" y1="{y:.1}" x2="{tx:.1}" y2="{ty:.1}" stroke="hsl({hue:.0},80%,40%)" stroke-width="1"/><circle class="sample" cx="{x:.1}" cy="{y:.1}" r="2.2" fill="hsl({hue:.0},80%,45%)"/>"#);
         }
         s += "</g>";
+        // Scale bar, bottom left of the panel.
+        let (bx, by) = (w * i as f64 + 14.0, h + 10.0);
+        s += &format!(r##"<path d="M{bx:.1},{:.1} V{by:.1} H{:.1} V{:.1}" fill="none" stroke="#222" stroke-width="1.4"/><text x="{:.1}" y="{:.1}" font-size="11">{}</text>"##, by - 5.0, bx + bar_m * scale, by - 5.0, bx + bar_m * scale + 5.0, by + 1.0, length_words(bar_m));
     }
-    // Orientation key: hue = robot yaw.
-    let kx = 12.0;
-    s += &format!(r#"<text x="{kx}" y="{}" font-size="11">colour = robot yaw (hue 0..360 deg), tick = heading; arrow = desired push</text>"#, h + 36.0);
+    // Orientation key: a ring of ticks at eight yaws in their colours, then the words.
+    let (kx, ky) = (22.0, h + 32.0);
+    for k in 0..8 {
+        let yaw = k as f64 * std::f64::consts::FRAC_PI_4;
+        let hue = yaw.to_degrees();
+        s += &format!(r#"<line x1="{kx:.1}" y1="{ky:.1}" x2="{:.1}" y2="{:.1}" stroke="hsl({hue:.0},80%,40%)" stroke-width="2"/>"#, kx + 9.0 * yaw.cos(), ky - 9.0 * yaw.sin());
+    }
+    s += &format!(r#"<text x="{}" y="{}" font-size="11">robot yaw: colour and tick direction (0 deg = +x, the push direction, red); arrow = desired push; green = the object</text>"#, kx + 16.0, ky + 4.0);
     s += "</svg>\n";
     s
+}
+
+fn length_words(m: f64) -> String {
+    if m < 1.0 {
+        format!("{:.0} cm", m * 100.0)
+    } else {
+        format!("{m:.0} m")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The (cx, cy) of every sample circle of a Fig. 2a SVG.
+    fn samples(svg: &str) -> Vec<(f64, f64)> {
+        svg.split(r#"<circle class="sample" cx=""#)
+            .skip(1)
+            .map(|rest| {
+                let cx: f64 = rest.split('"').next().unwrap().parse().unwrap();
+                let cy: f64 = rest.split("cy=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap();
+                (cx, cy)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn figure_2a_keeps_every_sample_inside_its_panel_and_has_a_scale_and_a_key() {
+        let far = vec![Pose2::new(-0.5, 0.3, 1.0), Pose2::new(0.1, -0.45, -2.0), Pose2::new(-0.08, 0.0, 0.0)];
+        let svg = figure_2a(&[("a".into(), far.clone()), ("b".into(), far)], [0.05, 0.05], 0.2);
+        let pts = samples(&svg);
+        assert_eq!(pts.len(), 6);
+        for (k, (x, y)) in pts.iter().enumerate() {
+            let panel = (k / 3) as f64;
+            assert!(*x > 360.0 * panel + 4.0 && *x < 360.0 * (panel + 1.0) - 4.0, "sample {k} at x {x} leaves its panel");
+            assert!(*y > 20.0 && *y < 380.0, "sample {k} at y {y} leaves its panel");
+        }
+        assert!(svg.contains(" cm</text>"), "a scale bar");
+        assert!(svg.contains("robot yaw: colour and tick direction"), "an orientation key");
+        // Samples near the object keep the old, close-up scale.
+        let near = figure_2a(&[("a".into(), vec![Pose2::new(-0.1, 0.0, 0.0)])], [0.05, 0.05], 0.2);
+        assert_eq!(samples(&near), [(180.0 - 60.0, 200.0)]);
+    }
 }
