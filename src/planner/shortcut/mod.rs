@@ -289,14 +289,16 @@ pub fn shortcut_with(search: &mut Search, passes: &[Shortcutter], start: &RestSt
             // re-synthesises along the object paths of the plan it gets, so the next carry sees
             // straighter paths (slalom: 76 -> 26 -> 20 -> 18 -> 12 actions), while another pass
             // in between (naive's robot-only steering) can leave paths that no carry improves.
-            for _repeat in 0..MAX_REPEATS {
+            for repeat in 0..MAX_REPEATS {
                 if budget.exhausted(search) || actions.is_empty() {
                     break;
                 }
                 let before = actions.len();
                 let (tried, took) = match pass {
                     Shortcutter::Carry => {
-                        let mut share = budget.share(search, CARRY_SHARE);
+                        // A repeat that fails spends its share for nothing: each repeat may
+                        // spend half what the one before it might.
+                        let mut share = budget.share(search, CARRY_SHARE * 0.5f64.powi(repeat as i32));
                         let r = carry::run(search, start, &mut actions, &mut share);
                         budget.wall_cap_hit |= share.wall_cap_hit;
                         r
