@@ -256,7 +256,7 @@ print(json.dumps({"actions": len(plan["actions"]), "worst": worst, "box": box.to
 #[test]
 fn datagen_takes_the_imported_robot_from_its_subfolder_with_its_own_actuators() {
     let t = TempDir::new("urdf-datagen");
-    let o = nudge(&repo(), &["datagen", "--robot", "mjcf/robots/urdf/spatula.xml", "--samples", "200", "--quiet", "--out", t.join("x.npz").to_str().unwrap()]);
+    let o = nudge(&repo(), &["datagen", "--robot", "mjcf/robots/urdf/spatula.xml", "--samples", "200", "--out", t.join("x.npz").to_str().unwrap()]);
     assert_eq!(o.code, 0, "{o:?}");
     assert!(o.stderr.contains("200 samples"), "{o:?}");
     let parts = nudge::datagen::WorldParts::for_robot(&repo().join("mjcf/robots/urdf/spatula.xml"), None).unwrap();
