@@ -12,9 +12,8 @@ fn datagen(out: &std::path::Path, threads: &str, seed: &str) -> std::process::Ou
 
 #[test]
 fn same_seed_gives_the_same_file_with_one_or_two_threads() {
-    let dir = std::env::temp_dir().join(format!("nudge-datagen-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let (a, b, c) = (dir.join("a.npz"), dir.join("b.npz"), dir.join("c.npz"));
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b, c) = (dir.path().join("a.npz"), dir.path().join("b.npz"), dir.path().join("c.npz"));
     assert_eq!(datagen(&a, "1", "5").status.code(), Some(0));
     assert_eq!(datagen(&b, "2", "5").status.code(), Some(0));
     assert_eq!(datagen(&c, "2", "6").status.code(), Some(0));
@@ -65,15 +64,13 @@ fn assert_bad(o: &std::process::Output, needles: &[&str]) {
 
 #[test]
 fn shards_merged_are_the_one_run_file_byte_for_byte() {
-    let dir = std::env::temp_dir().join(format!("nudge-datagen-shards-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let whole = dir.join("whole.npz");
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole.npz");
     assert_eq!(datagen_shard(&whole, &[], &[]).status.code(), Some(0));
     // Five shards of four tasks: the last is empty. Shards come from the flag or from a Slurm
     // array (1-based here; the flag wins over the array variables).
     let array = |id: &'static str| vec![("SLURM_ARRAY_TASK_ID", id), ("SLURM_ARRAY_TASK_COUNT", "5"), ("SLURM_ARRAY_TASK_MIN", "1"), ("SLURM_ARRAY_TASK_MAX", "5"), ("SLURM_ARRAY_TASK_STEP", "1")];
-    let shards: Vec<std::path::PathBuf> = (1..=5).map(|k| dir.join(format!("s{k}.npz"))).collect();
+    let shards: Vec<std::path::PathBuf> = (1..=5).map(|k| dir.path().join(format!("s{k}.npz"))).collect();
     type Run<'a> = (&'a [&'a str], Vec<(&'a str, &'a str)>);
     let runs: [Run; 5] = [(&["--shard", "1/5"], vec![]), (&[], array("2")), (&["--shard", "3/5"], array("5")), (&[], array("4")), (&[], array("5"))];
     for (k, (flags, env)) in runs.iter().enumerate() {
@@ -83,7 +80,7 @@ fn shards_merged_are_the_one_run_file_byte_for_byte() {
         let from = if flags.is_empty() { format!("from SLURM_ARRAY_TASK_ID={} (array 1-5)", k + 1) } else { "from --shard".into() };
         assert!(stderr.contains(&format!("nudge: shard {}/5 {from}", k + 1)), "shard {}: {stderr}", k + 1);
     }
-    let merged = dir.join("merged.npz");
+    let merged = dir.path().join("merged.npz");
     let o = merge(&[&shards[4], &shards[2], &shards[0], &shards[3], &shards[1]], &merged);
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(sha256(&merged), sha256(&whole), "merged shards differ from one run");
@@ -91,11 +88,11 @@ fn shards_merged_are_the_one_run_file_byte_for_byte() {
 
     // What merge refuses, naming the file: a missing shard, one given twice, a whole-run file,
     // a shard of another job, something that is not a data file.
-    let out = dir.join("bad.npz");
+    let out = dir.path().join("bad.npz");
     assert_bad(&merge(&[&shards[0], &shards[1], &shards[2], &shards[3]], &out), &["shard 5/5 is missing"]);
     assert_bad(&merge(&[&shards[0], &shards[1], &shards[1]], &out), &[&shards[1].display().to_string(), "given twice"]);
     assert_bad(&merge(&[&whole], &out), &[&whole.display().to_string(), "not a shard"]);
-    let other = dir.join("other.npz");
+    let other = dir.path().join("other.npz");
     let o = Command::new(env!("CARGO_BIN_EXE_nudge"))
         .args(["datagen", "--robot", "mjcf/robots/gripper.xml", "--samples", "110", "--chunk", "30", "--quiet", "--seed", "6", "--threads", "1", "--shard", "2/5", "--out"])
         .arg(&other)
@@ -103,16 +100,16 @@ fn shards_merged_are_the_one_run_file_byte_for_byte() {
         .unwrap();
     assert_eq!(o.status.code(), Some(0));
     assert_bad(&merge(&[&shards[0], &other], &out), &[&other.display().to_string(), "meta seed is 6, but 5", "not the same job"]);
-    let text = dir.join("text.npz");
+    let text = dir.path().join("text.npz");
     std::fs::write(&text, "not a zip").unwrap();
     assert_bad(&merge(&[&text], &out), &[&text.display().to_string(), "not a nudge data file"]);
     assert!(!out.exists(), "no output for bad input");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn a_half_set_or_malformed_slurm_environment_is_bad_input() {
-    let out = std::env::temp_dir().join(format!("nudge-datagen-env-{}.npz", std::process::id()));
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("env.npz");
     assert_bad(&datagen_shard(&out, &[], &[("SLURM_ARRAY_TASK_ID", "1")]), &["SLURM_ARRAY_TASK_COUNT is not set but SLURM_ARRAY_TASK_ID is"]);
     assert_bad(&datagen_shard(&out, &[], &[("SLURM_ARRAY_TASK_COUNT", "4")]), &["SLURM_ARRAY_TASK_ID is not set"]);
     assert_bad(&datagen_shard(&out, &[], &[("SLURM_ARRAY_TASK_ID", "x"), ("SLURM_ARRAY_TASK_COUNT", "4"), ("SLURM_ARRAY_TASK_MIN", "0")]), &["SLURM_ARRAY_TASK_ID='x'"]);

@@ -37,11 +37,9 @@ fn assert_convention(name: &str, element: &str, rule: &str) {
 /// `nudge inspect FIXTURE` exits 2 with an error line naming the file and every needle.
 /// Runs in a temporary folder, so whatever MuJoCo leaves in the working folder stays there.
 fn assert_inspect_refuses(name: &str, needles: &[&str]) -> String {
-    let dir = std::env::temp_dir().join(format!("nudge-scene-errors-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = tempfile::tempdir().unwrap();
     let path = fixture(name);
-    let out = Command::new(env!("CARGO_BIN_EXE_nudge")).args(["inspect", path.to_str().unwrap()]).current_dir(&dir).output().unwrap();
-    let _ = std::fs::remove_dir_all(&dir);
+    let out = Command::new(env!("CARGO_BIN_EXE_nudge")).args(["inspect", path.to_str().unwrap()]).current_dir(dir.path()).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     assert!(!stderr.contains("panicked"), "{name}: inspect panicked: {stderr}");
     assert_eq!(out.status.code(), Some(2), "{name}: inspect should exit 2 (bad input): {stderr}");

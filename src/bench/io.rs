@@ -4,7 +4,8 @@
 //!   ([`CSV_FIELDS`]), one record per row, fields quoted only when they hold a comma, a quote or
 //!   a line break; `first_solution_iteration` and `first_solution_time_s` are empty when `None`,
 //!   booleans are `true`/`false`, `exit_reason` is snake case (`time_limit`), floats are
-//!   written in Rust's shortest round-trip form (reading them back gives the same bits).
+//!   written in their shortest round-trip form (`ryu`: reading them back gives the same bits).
+//!   The `csv` crate reads and writes it, through the record's serde fields.
 //!   Reading accepts the columns in any order but requires every field exactly once.
 //! * JSON lines (`.jsonl`): one `serde_json` object per line; blank lines are skipped.
 //!   [`append_jsonl`] appends one line and flushes it, so an interrupted benchmark keeps every
@@ -111,42 +112,6 @@ pub const CSV_FIELDS: [&str; 29] = [
 /// Columns a CSV file may lack (written before they existed); they read as empty.
 const OPTIONAL_CSV_FIELDS: [&str; 4] = ["step_cap", "first_solution_mj_steps", "first_solution_propagations", "physics"];
 
-/// The record's values in [`CSV_FIELDS`] order, unquoted.
-fn csv_values(r: &TrialRecord) -> [String; 29] {
-    let f = |v: f64| format!("{v}");
-    [
-        r.scene.clone(),
-        r.configuration.clone(),
-        r.algorithm.clone(),
-        r.guidance.clone(),
-        r.trial.to_string(),
-        r.seed.to_string(),
-        r.max_iterations.to_string(),
-        f(r.time_cap_s),
-        r.step_cap.to_string(),
-        r.solved.to_string(),
-        r.first_solution_iteration.map(|v| v.to_string()).unwrap_or_default(),
-        r.first_solution_time_s.map(f).unwrap_or_default(),
-        r.first_solution_mj_steps.map(|v| v.to_string()).unwrap_or_default(),
-        r.first_solution_propagations.map(|v| v.to_string()).unwrap_or_default(),
-        r.iterations.to_string(),
-        r.propagations.to_string(),
-        r.mj_steps.to_string(),
-        r.nodes.to_string(),
-        r.slices.to_string(),
-        r.plan_actions_before_shortcut.to_string(),
-        r.plan_actions.to_string(),
-        f(r.plan_duration_before_shortcut),
-        f(r.plan_duration),
-        f(r.planning_time_s),
-        f(r.physics_time_s),
-        f(r.guidance_time_s),
-        f(r.physics_share),
-        r.exit_reason.name().into(),
-        r.physics.clone(),
-    ]
-}
-
 /// The float fields of a record, by name.
 fn float_fields(r: &TrialRecord) -> [(&'static str, f64); 8] {
     [
@@ -161,155 +126,16 @@ fn float_fields(r: &TrialRecord) -> [(&'static str, f64); 8] {
     ]
 }
 
-fn csv_quote(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-/// Records as CSV text (header line, then one row per record, `\n` line ends).
+/// Records as CSV text (header line, then one row per record, `\n` line ends), written by the
+/// `csv` crate through the record's serde fields.
 pub fn to_csv(records: &[TrialRecord]) -> String {
-    let mut out = CSV_FIELDS.join(",");
-    out.push('\n');
+    let mut w = csv::WriterBuilder::new().has_headers(false).terminator(csv::Terminator::Any(b'\n')).from_writer(Vec::new());
+    // The header is written even for no records (serde's header comes with the first row only).
+    w.write_record(CSV_FIELDS).expect("writing to memory");
     for r in records {
-        let row: Vec<String> = csv_values(r).iter().map(|v| csv_quote(v)).collect();
-        out.push_str(&row.join(","));
-        out.push('\n');
+        w.serialize(r).expect("a TrialRecord always serialises to CSV");
     }
-    out
-}
-
-/// Splits CSV text into rows of fields, each with the (1-based) line its row starts on.
-/// A CSV row's fields with the line it starts on.
-type Row = (usize, Vec<String>);
-
-fn csv_rows(text: &str) -> Result<Vec<Row>, (usize, String)> {
-    let mut rows = Vec::new();
-    let mut chars = text.chars().peekable();
-    let mut line = 1;
-    loop {
-        // Skip blank lines between rows.
-        while let Some(&c) = chars.peek() {
-            if c == '\n' {
-                line += 1;
-                chars.next();
-            } else if c == '\r' {
-                chars.next();
-            } else {
-                break;
-            }
-        }
-        if chars.peek().is_none() {
-            return Ok(rows);
-        }
-        let start = line;
-        let mut fields = Vec::new();
-        let mut field = String::new();
-        let mut quoted = false;
-        let mut after_quote = false;
-        loop {
-            let Some(c) = chars.next() else {
-                if quoted {
-                    return Err((start, "unterminated quoted field".into()));
-                }
-                fields.push(std::mem::take(&mut field));
-                break;
-            };
-            if quoted {
-                match c {
-                    '"' if chars.peek() == Some(&'"') => {
-                        chars.next();
-                        field.push('"');
-                    }
-                    '"' => {
-                        quoted = false;
-                        after_quote = true;
-                    }
-                    '\n' => {
-                        line += 1;
-                        field.push(c);
-                    }
-                    c => field.push(c),
-                }
-                continue;
-            }
-            match c {
-                ',' => {
-                    fields.push(std::mem::take(&mut field));
-                    after_quote = false;
-                }
-                '\n' => {
-                    line += 1;
-                    fields.push(std::mem::take(&mut field));
-                    break;
-                }
-                '\r' if chars.peek() == Some(&'\n') => {}
-                '"' if field.is_empty() && !after_quote => quoted = true,
-                c if after_quote => return Err((line, format!("unexpected '{c}' after a closing quote"))),
-                '"' => return Err((line, "a quote inside an unquoted field".into())),
-                c => field.push(c),
-            }
-        }
-        rows.push((start, fields));
-    }
-}
-
-fn parse_field<T: std::str::FromStr>(row: &BTreeMap<&str, &str>, name: &str) -> Result<T, String>
-where
-    T::Err: std::fmt::Display,
-{
-    let v = row[name];
-    v.parse::<T>().map_err(|e| format!("{name} = '{v}': {e}"))
-}
-
-fn parse_optional<T: std::str::FromStr>(row: &BTreeMap<&str, &str>, name: &str) -> Result<Option<T>, String>
-where
-    T::Err: std::fmt::Display,
-{
-    if row[name].is_empty() {
-        Ok(None)
-    } else {
-        parse_field(row, name).map(Some)
-    }
-}
-
-fn record_from_row(row: &BTreeMap<&str, &str>) -> Result<TrialRecord, String> {
-    let s = |name: &str| row[name].to_string();
-    let exit = row["exit_reason"];
-    Ok(TrialRecord {
-        scene: s("scene"),
-        configuration: s("configuration"),
-        algorithm: s("algorithm"),
-        guidance: s("guidance"),
-        trial: parse_field(row, "trial")?,
-        seed: parse_field(row, "seed")?,
-        max_iterations: parse_field(row, "max_iterations")?,
-        time_cap_s: parse_field(row, "time_cap_s")?,
-        step_cap: if row.contains_key("step_cap") { parse_field(row, "step_cap")? } else { 0 },
-        solved: parse_field(row, "solved")?,
-        first_solution_iteration: parse_optional(row, "first_solution_iteration")?,
-        first_solution_time_s: parse_optional(row, "first_solution_time_s")?,
-        first_solution_mj_steps: if row.contains_key("first_solution_mj_steps") { parse_optional(row, "first_solution_mj_steps")? } else { None },
-        first_solution_propagations: if row.contains_key("first_solution_propagations") { parse_optional(row, "first_solution_propagations")? } else { None },
-        iterations: parse_field(row, "iterations")?,
-        propagations: parse_field(row, "propagations")?,
-        mj_steps: parse_field(row, "mj_steps")?,
-        nodes: parse_field(row, "nodes")?,
-        slices: parse_field(row, "slices")?,
-        plan_actions_before_shortcut: parse_field(row, "plan_actions_before_shortcut")?,
-        plan_actions: parse_field(row, "plan_actions")?,
-        plan_duration_before_shortcut: parse_field(row, "plan_duration_before_shortcut")?,
-        plan_duration: parse_field(row, "plan_duration")?,
-        planning_time_s: parse_field(row, "planning_time_s")?,
-        physics_time_s: parse_field(row, "physics_time_s")?,
-        guidance_time_s: parse_field(row, "guidance_time_s")?,
-        physics_share: parse_field(row, "physics_share")?,
-        exit_reason: ExitReason::from_name(exit)
-            .ok_or_else(|| format!("exit_reason = '{exit}': expected one of {}", ExitReason::ALL.map(ExitReason::name).join(", ")))?,
-        physics: row.get("physics").map(|v| v.to_string()).unwrap_or_default(),
-    })
+    String::from_utf8(w.into_inner().expect("writing to memory")).expect("records are UTF-8")
 }
 
 /// Records with the (1-based) line each starts on.
@@ -322,30 +148,88 @@ pub type Located = Vec<(usize, TrialRecord)>;
 /// with the wrong number of fields or a value that does not parse.
 pub fn parse_csv(text: &str, path: &Path) -> Result<Located, RecordIoError> {
     let err = |line: usize, message: String| RecordIoError::Parse { path: path.into(), line, message };
-    let rows = csv_rows(text).map_err(|(line, m)| err(line, m))?;
-    let Some(((hline, header), body)) = rows.split_first() else {
-        return Err(err(1, "empty file: expected a header line".into()));
+    // Lines from byte offsets (the csv reader's own line count skips blank lines); a row's
+    // offset is where the reader started on it, before the blank lines ahead of it.
+    let line_at = |p: Option<&csv::Position>| {
+        let bytes = text.as_bytes();
+        let mut at = p.map_or(0, |p| p.byte() as usize).min(bytes.len());
+        while at < bytes.len() && matches!(bytes[at], b'\n' | b'\r') {
+            at += 1;
+        }
+        bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1
     };
+    let line_of = |e: &csv::Error| line_at(e.position());
+    if text.trim().is_empty() {
+        return Err(err(1, "empty file: expected a header line".into()));
+    }
+    if let Some(at) = unterminated_quote(text) {
+        return Err(err(text[..at].matches('\n').count() + 1, "unterminated quoted field".into()));
+    }
+    let mut reader = csv::ReaderBuilder::new().has_headers(true).from_reader(text.as_bytes());
+    let header = reader.headers().map_err(|e| err(line_of(&e), csv_message(&e)))?.clone();
+    let hline = line_at(header.position());
     for (i, h) in header.iter().enumerate() {
-        if !CSV_FIELDS.contains(&h.as_str()) {
-            return Err(err(*hline, format!("unknown column '{h}'")));
+        if !CSV_FIELDS.contains(&h) {
+            return Err(err(hline, format!("unknown column '{h}'")));
         }
-        if header[..i].contains(h) {
-            return Err(err(*hline, format!("column '{h}' appears twice")));
+        if header.iter().take(i).any(|g| g == h) {
+            return Err(err(hline, format!("column '{h}' appears twice")));
         }
     }
-    if let Some(missing) = CSV_FIELDS.iter().find(|f| !OPTIONAL_CSV_FIELDS.contains(f) && !header.iter().any(|h| h == *f)) {
-        return Err(err(*hline, format!("missing column '{missing}'")));
+    if let Some(missing) = CSV_FIELDS.iter().find(|f| !OPTIONAL_CSV_FIELDS.contains(f) && !header.iter().any(|h| h == **f)) {
+        return Err(err(hline, format!("missing column '{missing}'")));
     }
-    let mut out = Vec::with_capacity(body.len());
-    for (line, fields) in body {
-        if fields.len() != header.len() {
-            return Err(err(*line, format!("{} fields, the header has {}", fields.len(), header.len())));
-        }
-        let row: BTreeMap<&str, &str> = header.iter().map(String::as_str).zip(fields.iter().map(String::as_str)).collect();
-        out.push((*line, record_from_row(&row).map_err(|m| err(*line, m))?));
+    let mut out = Vec::new();
+    for row in reader.records() {
+        let row = row.map_err(|e| err(line_of(&e), csv_message(&e)))?;
+        let line = line_at(row.position());
+        let record: TrialRecord = row.deserialize(Some(&header)).map_err(|e| err(line, field_message(&e, &header, &row)))?;
+        out.push((line, record));
     }
     Ok(out)
+}
+
+/// The byte offset of a quote that opens a field and is never closed (the csv reader takes
+/// the rest of the file as that field): quotes pair up in valid CSV, `""` inside a quoted field
+/// included.
+fn unterminated_quote(text: &str) -> Option<usize> {
+    let mut open = None;
+    for (i, b) in text.bytes().enumerate() {
+        if b == b'"' {
+            open = if open.is_some() { None } else { Some(i) };
+        }
+    }
+    open
+}
+
+/// What is wrong with a CSV row, in the words of the old reader (the line is added by the caller).
+fn csv_message(e: &csv::Error) -> String {
+    match e.kind() {
+        csv::ErrorKind::UnequalLengths { expected_len, len, .. } => format!("{len} fields, the header has {expected_len}"),
+        csv::ErrorKind::Utf8 { .. } => "not UTF-8".into(),
+        _ => e.to_string(),
+    }
+}
+
+/// A value that does not parse, named by its column: `trial = 'one': ...`.
+fn field_message(e: &csv::Error, header: &csv::StringRecord, row: &csv::StringRecord) -> String {
+    if let csv::ErrorKind::Deserialize { err, .. } = e.kind() {
+        if let Some(i) = err.field() {
+            let i = i as usize;
+            let (name, value) = (header.get(i).unwrap_or("?"), row.get(i).unwrap_or(""));
+            let why = err.kind().to_string();
+            return format!("{name} = '{value}': {why}");
+        }
+        // An enum's unknown value comes without its field; exit_reason is the only enum.
+        if let Some(i) = header.iter().position(|h| h == "exit_reason") {
+            let value = row.get(i).unwrap_or("");
+            if ExitReason::from_name(value).is_none() {
+                return format!("exit_reason = '{value}': expected one of {}", ExitReason::ALL.map(ExitReason::name).join(", "));
+            }
+        }
+        return err.to_string();
+    }
+    csv_message(e)
 }
 
 /// Parses JSON lines; `path` only names the source in errors. Blank lines are skipped.
@@ -489,8 +373,8 @@ pub fn key(r: &TrialRecord) -> TrialKey {
 
 /// Names of the fields two records differ in.
 pub fn differing_fields(a: &TrialRecord, b: &TrialRecord) -> Vec<&'static str> {
-    let (va, vb) = (csv_values(a), csv_values(b));
-    CSV_FIELDS.iter().zip(va.iter().zip(vb.iter())).filter(|(_, (x, y))| x != y).map(|(f, _)| *f).collect()
+    let (va, vb) = (serde_json::to_value(a).expect("a TrialRecord serialises"), serde_json::to_value(b).expect("a TrialRecord serialises"));
+    CSV_FIELDS.into_iter().filter(|f| va.get(f) != vb.get(f)).collect()
 }
 
 /// Merges records from several sources (each a path, naming it in errors, and its located
@@ -613,6 +497,17 @@ pub(crate) mod tests {
         }
     }
 
+    /// CSV text with only the columns `keep`, in that order (header and rows alike).
+    fn columns(text: &str, keep: &[usize]) -> String {
+        let mut reader = csv::ReaderBuilder::new().has_headers(false).from_reader(text.as_bytes());
+        let mut w = csv::WriterBuilder::new().terminator(csv::Terminator::Any(b'\n')).from_writer(Vec::new());
+        for row in reader.records() {
+            let row = row.unwrap();
+            w.write_record(keep.iter().map(|&i| &row[i])).unwrap();
+        }
+        String::from_utf8(w.into_inner().unwrap()).unwrap()
+    }
+
     fn tmp(name: &str) -> PathBuf {
         let dir = std::env::temp_dir().join(format!("nudge-bench-io-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
@@ -657,10 +552,7 @@ pub(crate) mod tests {
     fn records_from_before_the_optional_fields_read_as_absent() {
         let r = TrialRecord { step_cap: 0, first_solution_mj_steps: None, first_solution_propagations: None, ..sample("s", "rrt", 4) };
         let kept: Vec<usize> = (0..CSV_FIELDS.len()).filter(|&i| !OPTIONAL_CSV_FIELDS.contains(&CSV_FIELDS[i])).collect();
-        let values = csv_values(&r);
-        let header: Vec<&str> = kept.iter().map(|&i| CSV_FIELDS[i]).collect();
-        let row: Vec<String> = kept.iter().map(|&i| csv_quote(&values[i])).collect();
-        let old_csv = format!("{}\n{}\n", header.join(","), row.join(","));
+        let old_csv = columns(&to_csv(std::slice::from_ref(&r)), &kept);
         assert!(!old_csv.contains("physics,") && !old_csv.contains("mj_steps,first"), "{old_csv}");
         assert_eq!(parse_csv(&old_csv, Path::new("old.csv")).unwrap()[0].1, r);
         let mut json = serde_json::to_value(&r).unwrap();
@@ -675,10 +567,7 @@ pub(crate) mod tests {
         let r = sample("s", "rrt", 2);
         let mut idx: Vec<usize> = (0..CSV_FIELDS.len()).collect();
         idx.reverse();
-        let vals = csv_values(&r);
-        let header: Vec<&str> = idx.iter().map(|&i| CSV_FIELDS[i]).collect();
-        let row: Vec<String> = idx.iter().map(|&i| csv_quote(&vals[i])).collect();
-        let text = format!("{}\n{}\n", header.join(","), row.join(","));
+        let text = columns(&to_csv(std::slice::from_ref(&r)), &idx);
         assert_eq!(parse_csv(&text, Path::new("r.csv")).unwrap()[0].1, r);
     }
 

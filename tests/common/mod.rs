@@ -2,36 +2,31 @@
 #![allow(dead_code)] // each test file uses a different part
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 pub fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// A fresh folder under the system temp dir, removed when dropped.
-pub struct TempDir(pub PathBuf);
+/// A fresh folder under the system temp dir (the `tempfile` crate's: a unique name, removed
+/// when dropped).
+pub struct TempDir(tempfile::TempDir);
 
 impl TempDir {
     pub fn new(name: &str) -> TempDir {
-        static COUNTER: AtomicUsize = AtomicUsize::new(0);
-        let n = COUNTER.fetch_add(1, Ordering::SeqCst);
-        let dir = std::env::temp_dir().join(format!("nudge-test-{name}-{}-{n}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).expect("create temp dir");
-        TempDir(dir)
+        TempDir(tempfile::Builder::new().prefix(&format!("nudge-test-{name}-")).tempdir().expect("create temp dir"))
     }
     /// A temp dir holding copies of `scenes/` and `mjcf/`, so scenes can be edited there.
     pub fn with_scenes(name: &str) -> TempDir {
         let t = TempDir::new(name);
-        copy_dir(&repo().join("scenes"), &t.0.join("scenes"));
-        copy_dir(&repo().join("mjcf"), &t.0.join("mjcf"));
+        copy_dir(&repo().join("scenes"), &t.join("scenes"));
+        copy_dir(&repo().join("mjcf"), &t.join("mjcf"));
         t
     }
     pub fn path(&self) -> &Path {
-        &self.0
+        self.0.path()
     }
     pub fn join(&self, p: impl AsRef<Path>) -> PathBuf {
-        self.0.join(p)
+        self.0.path().join(p)
     }
 }
 
@@ -39,13 +34,7 @@ impl TempDir {
 impl std::ops::Deref for TempDir {
     type Target = Path;
     fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
+        self.0.path()
     }
 }
 
