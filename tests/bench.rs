@@ -353,7 +353,7 @@ fn the_ompl_log_parses_and_holds_every_trial() {
     report(&[&r.file], &t.join("report"));
     let log = t.join("report/ompl/push_one.log");
     let text = std::fs::read_to_string(&log).unwrap_or_else(|e| panic!("{}: {e}", log.display()));
-    let planners = nudge::bench::ompl_log::parse_ompl_log(&text).unwrap_or_else(|e| panic!("{}: {e}\n{text}", log.display()));
+    let planners = nudge::bench::report::ompl_log::parse_ompl_log(&text).unwrap_or_else(|e| panic!("{}: {e}\n{text}", log.display()));
     let names: Vec<&str> = planners.iter().map(|(n, _)| n.as_str()).collect();
     assert_eq!(names, ["slice-rrt:simple", "rrt"]);
     for (name, runs) in &planners {

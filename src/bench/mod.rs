@@ -6,8 +6,5 @@ pub mod guidance;
 pub mod physics;
 pub mod record;
 pub mod run;
-pub mod wilson;
 pub mod io;
 pub mod report;
-pub mod ompl_log;
-pub mod plot;

@@ -304,28 +304,14 @@ fn merge(args: MergeArgs) -> Result<Outcome, nudge::Error> {
 }
 
 fn report(args: ReportArgs) -> Result<Outcome, nudge::Error> {
-    use nudge::bench::{io, ompl_log, plot, report};
+    use nudge::bench::{io, report};
     let records = io::merge(&args.inputs).map_err(|e| usage(e.to_string()))?;
     if records.is_empty() {
         return Err(usage(format!("{}: no records", args.inputs[0].display())));
     }
-    std::fs::create_dir_all(&args.out_dir).map_err(|e| io_error(&args.out_dir, e))?;
-    let summary = report::summary_markdown(&records, &args.budgets);
-    let summary_path = args.out_dir.join("summary.md");
-    std::fs::write(&summary_path, &summary).map_err(|e| io_error(&summary_path, e))?;
-    for scene in report::scenes(&records) {
-        for (axis, tag) in [(plot::Axis::Iterations, "iterations"), (plot::Axis::Seconds, "seconds")] {
-            for ext in ["png", "svg"] {
-                let out = args.out_dir.join(format!("{scene}-{tag}.{ext}"));
-                plot::success_plot(&records, &scene, axis, &out).map_err(|e| io_error(&out, e))?;
-            }
-        }
-    }
-    let meta = ompl_log::OmplLogMeta { seed: records[0].seed, ..Default::default() };
-    ompl_log::write_ompl_logs(&records, &args.out_dir.join("ompl"), &meta).map_err(|e| io_error(&args.out_dir, e))?;
-    let csv = args.out_dir.join("records.csv");
-    io::write_records(&csv, &records).map_err(|e| io_error(&csv, e))?;
-    print!("{summary}");
+    let meta = report::ompl_log::OmplLogMeta { seed: records[0].seed, ..Default::default() };
+    let written = report::write_report(&records, &args.budgets, &args.out_dir, &meta).map_err(|(path, e)| io_error(&path, e))?;
+    print!("{}", written.summary);
     eprintln!("wrote {} (summary.md, plots, ompl/, records.csv)", args.out_dir.display());
     Ok(Outcome::Success)
 }

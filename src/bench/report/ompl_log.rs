@@ -39,7 +39,7 @@
 //! are empty, which the reader stores as NULL. `status` is an ENUM of the exit reason, as
 //! OMPL's own planner status is.
 
-use super::record::{ExitReason, TrialRecord};
+use crate::bench::record::{ExitReason, TrialRecord};
 use std::collections::HashMap;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -193,7 +193,7 @@ fn token(s: &str) -> String {
 }
 
 /// The log of one scene: its records grouped into planners by configuration (in
-/// [`super::report::CONFIGURATION_ORDER`]), runs sorted by trial.
+/// [`super::CONFIGURATION_ORDER`]), runs sorted by trial.
 ///
 /// # Errors
 /// [`OmplLogError::NoRecords`] when no record is of `scene`.
@@ -209,7 +209,7 @@ pub fn ompl_log(records: &[TrialRecord], scene: &str, meta: &OmplLogMeta) -> Res
             None => planners.push((r.configuration.clone(), vec![r])),
         }
     }
-    planners.sort_by_key(|(c, _)| super::report::configuration_rank(c));
+    planners.sort_by_key(|(c, _)| super::configuration_rank(c));
     for (_, runs) in &mut planners {
         runs.sort_by_key(|r| r.trial);
     }
@@ -279,7 +279,7 @@ pub fn ompl_log(records: &[TrialRecord], scene: &str, meta: &OmplLogMeta) -> Res
 pub fn write_ompl_logs(records: &[TrialRecord], dir: &Path, meta: &OmplLogMeta) -> Result<Vec<PathBuf>, OmplLogError> {
     let mut out = Vec::new();
     std::fs::create_dir_all(dir).map_err(|source| OmplLogError::Io { path: dir.into(), source })?;
-    for scene in super::report::scenes(records) {
+    for scene in super::scenes(records) {
         let path = dir.join(format!("{}.log", token(&scene)));
         let text = ompl_log(records, &scene, meta)?;
         std::fs::write(&path, text).map_err(|source| OmplLogError::Io { path: path.clone(), source })?;

@@ -1,6 +1,9 @@
-//! Statistics of benchmark records: per (scene, configuration), the success rate as a function
-//! of the iteration budget and of time with 95 % Wilson intervals (the paper's Fig. 2b), medians
-//! of time to solution, plan length and physics share, and a Markdown summary.
+//! Reporting on benchmark records, with one entry point, [`write_report`], that writes a
+//! study's summary, plots, OMPL logs and CSV records into a folder. This module holds the
+//! statistics: per (scene, configuration), the success rate as a function of the iteration
+//! budget and of time with 95 % Wilson intervals (the paper's Fig. 2b), medians of time to
+//! solution, plan length and physics share, and a Markdown summary; [`plot`] draws the success
+//! curves, [`ompl_log`] writes logs for OMPL's Planner Arena, [`wilson`] is the interval.
 //!
 //! Conventions:
 //! * A trial *succeeds within budget k* when its `first_solution_iteration <= k` (within time t:
@@ -15,8 +18,13 @@
 //!   (solved "later than anything observed"): the censored median is the smallest time by which
 //!   at least half of the trials had solved, and exists only when at least half solved.
 
-use super::record::{ExitReason, TrialRecord};
-use super::wilson::wilson95;
+pub mod ompl_log;
+pub mod plot;
+pub mod wilson;
+
+use crate::bench::record::{ExitReason, TrialRecord};
+use std::path::{Path, PathBuf};
+use wilson::wilson95;
 use std::collections::BTreeMap;
 use std::fmt::{self, Write};
 
@@ -768,6 +776,45 @@ pub fn summary_markdown(records: &[TrialRecord], budgets: &[u64]) -> String {
         }
     }
     out
+}
+
+/// What [`write_report`] wrote, and the summary's text.
+pub struct Report {
+    pub summary: String,
+    /// Every file written (summary.md, the plots, the OMPL logs' folder, records.csv).
+    pub files: Vec<PathBuf>,
+}
+
+/// Writes the report of `records` into `out_dir` (created if missing): `summary.md`
+/// ([`summary_markdown`] at `budgets`), a success plot per scene against iterations and seconds
+/// (`SCENE-iterations.png`/`.svg`, `SCENE-seconds.*`), OMPL logs under `ompl/` (with `meta`),
+/// and all records as `records.csv`.
+///
+/// # Errors
+/// The path that could not be written, with what went wrong.
+pub fn write_report(records: &[TrialRecord], budgets: &[u64], out_dir: &Path, meta: &ompl_log::OmplLogMeta) -> Result<Report, (PathBuf, String)> {
+    std::fs::create_dir_all(out_dir).map_err(|e| (out_dir.to_path_buf(), e.to_string()))?;
+    let mut files = Vec::new();
+    let summary = summary_markdown(records, budgets);
+    let summary_path = out_dir.join("summary.md");
+    std::fs::write(&summary_path, &summary).map_err(|e| (summary_path.clone(), e.to_string()))?;
+    files.push(summary_path);
+    for scene in scenes(records) {
+        for (axis, tag) in [(plot::Axis::Iterations, "iterations"), (plot::Axis::Seconds, "seconds")] {
+            for ext in ["png", "svg"] {
+                let out = out_dir.join(format!("{scene}-{tag}.{ext}"));
+                plot::success_plot(records, &scene, axis, &out).map_err(|e| (out.clone(), e.to_string()))?;
+                files.push(out);
+            }
+        }
+    }
+    let ompl = out_dir.join("ompl");
+    ompl_log::write_ompl_logs(records, &ompl, meta).map_err(|e| (out_dir.to_path_buf(), e.to_string()))?;
+    files.push(ompl);
+    let csv = out_dir.join("records.csv");
+    crate::bench::io::write_records(&csv, records).map_err(|e| (csv.clone(), e.to_string()))?;
+    files.push(csv);
+    Ok(Report { summary, files })
 }
 
 #[cfg(test)]

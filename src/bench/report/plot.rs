@@ -8,8 +8,8 @@
 //! and grey-scale printing. The y axis label sits above the axis (the drawing primitives have
 //! no rotated text).
 
-use super::record::TrialRecord;
-use super::report::{scene_groups, CurvePoint, Group, CONFIGURATION_ORDER};
+use crate::bench::record::TrialRecord;
+use super::{scene_groups, CurvePoint, Group, CONFIGURATION_ORDER};
 use crate::render::drawing::{text_width, Anchor, Color, Drawing, Shape, Stroke, Style};
 use crate::render::{palette, raster, svg};
 use std::path::{Path, PathBuf};
@@ -382,7 +382,7 @@ mod tests {
         std::fs::write(dir.join("summary.md"), crate::bench::report::summary_markdown(&all, &[1000, 5000, 10_000])).unwrap();
         crate::bench::io::write_records(&dir.join("records.csv"), &all).unwrap();
         crate::bench::io::write_records(&dir.join("records.jsonl"), &all).unwrap();
-        crate::bench::ompl_log::write_ompl_logs(&all, &dir.join("ompl"), &Default::default()).unwrap();
+        crate::bench::report::ompl_log::write_ompl_logs(&all, &dir.join("ompl"), &Default::default()).unwrap();
     }
 
     fn tmp(name: &str) -> PathBuf {
