@@ -39,7 +39,7 @@
 //! are empty, which the reader stores as NULL. `status` is an ENUM of the exit reason, as
 //! OMPL's own planner status is.
 
-use super::record::{ExitReason, TrialRecord};
+use crate::bench::record::{ExitReason, TrialRecord};
 use std::collections::HashMap;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -160,36 +160,26 @@ impl Default for OmplLogMeta {
     }
 }
 
-/// This machine's name: `$HOSTNAME`, else /etc/hostname, else `unknown`.
+/// This machine's name (the `gethostname` crate: the kernel's host name), else `unknown`.
 pub fn hostname() -> String {
-    std::env::var("HOSTNAME")
-        .ok()
-        .or_else(|| std::fs::read_to_string("/etc/hostname").ok())
-        .map(|s| s.trim().to_string())
-        .filter(|s| !s.is_empty())
-        .unwrap_or_else(|| "unknown".into())
+    let name = gethostname::gethostname().to_string_lossy().trim().to_string();
+    if name.is_empty() {
+        "unknown".into()
+    } else {
+        name
+    }
 }
 
-/// `YYYY-MM-DD HH:MM:SS` of a Unix time (UTC, proleptic Gregorian).
+/// `YYYY-MM-DD HH:MM:SS` of a Unix time (UTC), by the `time` crate; a time outside its range
+/// (years beyond 9999) is the epoch.
 pub fn utc_date(unix_seconds: i64) -> String {
-    let days = unix_seconds.div_euclid(86_400);
-    let secs = unix_seconds.rem_euclid(86_400);
-    // Days since 1970-01-01 to a civil date (H. Hinnant's algorithm).
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097);
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + if m <= 2 { 1 } else { 0 };
-    format!("{y:04}-{m:02}-{d:02} {:02}:{:02}:{:02}", secs / 3600, secs / 60 % 60, secs % 60)
+    let format = time::macros::format_description!("[year]-[month]-[day] [hour]:[minute]:[second]");
+    let t = time::OffsetDateTime::from_unix_timestamp(unix_seconds).unwrap_or(time::OffsetDateTime::UNIX_EPOCH);
+    t.format(&format).expect("a date always formats")
 }
 
 fn utc_now() -> String {
-    let t = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs() as i64).unwrap_or(0);
-    utc_date(t)
+    utc_date(time::OffsetDateTime::now_utc().unix_timestamp())
 }
 
 /// One token: whitespace replaced by `_` (names the reader takes as the line's last word).
@@ -203,7 +193,7 @@ fn token(s: &str) -> String {
 }
 
 /// The log of one scene: its records grouped into planners by configuration (in
-/// [`super::report::CONFIGURATION_ORDER`]), runs sorted by trial.
+/// [`super::CONFIGURATION_ORDER`]), runs sorted by trial.
 ///
 /// # Errors
 /// [`OmplLogError::NoRecords`] when no record is of `scene`.
@@ -219,7 +209,7 @@ pub fn ompl_log(records: &[TrialRecord], scene: &str, meta: &OmplLogMeta) -> Res
             None => planners.push((r.configuration.clone(), vec![r])),
         }
     }
-    planners.sort_by_key(|(c, _)| super::report::configuration_rank(c));
+    planners.sort_by_key(|(c, _)| super::configuration_rank(c));
     for (_, runs) in &mut planners {
         runs.sort_by_key(|r| r.trial);
     }
@@ -289,7 +279,7 @@ pub fn ompl_log(records: &[TrialRecord], scene: &str, meta: &OmplLogMeta) -> Res
 pub fn write_ompl_logs(records: &[TrialRecord], dir: &Path, meta: &OmplLogMeta) -> Result<Vec<PathBuf>, OmplLogError> {
     let mut out = Vec::new();
     std::fs::create_dir_all(dir).map_err(|source| OmplLogError::Io { path: dir.into(), source })?;
-    for scene in super::report::scenes(records) {
+    for scene in super::scenes(records) {
         let path = dir.join(format!("{}.log", token(&scene)));
         let text = ompl_log(records, &scene, meta)?;
         std::fs::write(&path, text).map_err(|source| OmplLogError::Io { path: path.clone(), source })?;
