@@ -14,6 +14,8 @@ pub enum Error {
     #[error(transparent)]
     Override(#[from] OverrideError),
     #[error(transparent)]
+    Engine(#[from] crate::physics::EngineError),
+    #[error(transparent)]
     Render(#[from] crate::render::RenderError),
     #[error(transparent)]
     Datagen(#[from] crate::datagen::DatagenError),

@@ -1,8 +1,8 @@
 //! The plan file (`nudge-plan/1`, guide part 2): reading, writing and replaying.
 
 use crate::geometry::Pose2;
-use crate::physics::{Action, MujocoPropagator, PhysicsOverrides, Propagator, RestState};
-use crate::scene::LoadedScene;
+use crate::physics::{Action, Engine, EngineKind, PhysicsOverrides, RestState};
+use crate::scene::Scene;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
@@ -25,6 +25,9 @@ pub enum PlanError {
     SceneMissing { path: PathBuf, scene: PathBuf, source: std::io::Error },
     #[error("{path}: {message}")]
     Inconsistent { path: PathBuf, message: String },
+    /// A plan replayed or cross-checked by an engine other than the one named.
+    #[error("{path}: the plan was made with engine '{plan}', not '{engine}' (replay it with the engine that made it; nudge crosscheck compares engines)")]
+    EngineMismatch { path: PathBuf, plan: EngineKind, engine: EngineKind },
     #[error("{path}: cannot write the plan: {source}")]
     Write { path: PathBuf, source: std::io::Error },
     #[error(transparent)]
@@ -58,6 +61,12 @@ pub struct Plan {
     pub scene: PathBuf,
     pub scene_sha256: String,
     pub mujoco_version: String,
+    /// The engine that made the plan; absent (MuJoCo) in every plan before engines were named.
+    #[serde(default, skip_serializing_if = "EngineKind::is_default")]
+    pub engine: EngineKind,
+    /// That engine's version, for engines other than MuJoCo (whose is `mujoco_version`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine_version: Option<String>,
     pub physics_overrides: PhysicsOverrides,
     pub timestep: f64,
     pub algorithm: String,
@@ -116,11 +125,7 @@ fn normalize(p: &Path) -> PathBuf {
     out
 }
 
-/// The version string of the linked MuJoCo library.
-pub fn mujoco_version() -> String {
-    // SAFETY: MuJoCo returns a static NUL-terminated string.
-    unsafe { std::ffi::CStr::from_ptr(mujoco_rs::mujoco_c::mj_versionString()) }.to_string_lossy().into_owned()
-}
+pub use crate::physics::mujoco_version;
 
 impl PlanAction {
     pub fn new(kind: ActionKind, action: &Action, settle_steps: u32, end: &RestState, names: &[String]) -> Self {
@@ -145,6 +150,8 @@ impl Plan {
             scene: scene_path_for_plan(scene, out),
             scene_sha256,
             mujoco_version: mujoco_version(),
+            engine: EngineKind::Mujoco,
+            engine_version: None,
             physics_overrides,
             timestep,
             algorithm: String::new(),
@@ -155,6 +162,22 @@ impl Plan {
             start_qpos,
             actions: Vec::new(),
         }
+    }
+
+    /// The plan as made by `engine`: its name, and its version unless it is MuJoCo (whose
+    /// version every plan carries as `mujoco_version`).
+    pub fn with_engine(mut self, engine: EngineKind) -> Plan {
+        self.engine = engine;
+        self.engine_version = (!engine.is_default()).then(|| engine.version());
+        self
+    }
+
+    /// Checks that `engine` is the one that made the plan (exact replays need it).
+    pub fn check_engine(&self, plan_path: &Path, engine: EngineKind) -> Result<(), PlanError> {
+        if self.engine != engine {
+            return Err(PlanError::EngineMismatch { path: plan_path.into(), plan: self.engine, engine });
+        }
+        Ok(())
     }
 
     /// Reads a plan file.
@@ -247,14 +270,11 @@ pub struct ReplayReport {
     pub final_objects: Vec<Pose2>,
 }
 
-/// Re-simulates a plan exactly as any MuJoCo client following guide part 2 would: reset, set
-/// `start_qpos` with zero velocity, `mj_forward`, then per action `push_steps` steps with `ctrl`
-/// and `settle_steps` steps with zero control (no rest detection, no validity checks).
+/// Checks that the plan's vectors fit the scene and its numbers are finite and bounded.
 ///
 /// # Errors
-/// A plan whose vectors do not fit the scene's model.
-pub fn replay(plan: &Plan, plan_path: &Path, loaded: &LoadedScene) -> Result<ReplayReport, PlanError> {
-    let scene = &loaded.scene;
+/// [`PlanError::Inconsistent`] naming the first field that does not fit.
+pub fn check_fits(plan: &Plan, plan_path: &Path, scene: &Scene) -> Result<(), PlanError> {
     let bad = |message: String| PlanError::Inconsistent { path: plan_path.into(), message };
     if plan.start_qpos.len() != scene.nq {
         return Err(bad(format!("start_qpos has {} entries, the scene's model has nq = {}", plan.start_qpos.len(), scene.nq)));
@@ -263,10 +283,6 @@ pub fn replay(plan: &Plan, plan_path: &Path, loaded: &LoadedScene) -> Result<Rep
         return Err(bad(format!("start_qpos[{i}] is not finite")));
     }
     plan.check_step_counts(plan_path, scene.timestep)?;
-    let mut sim = MujocoPropagator::new(loaded, Default::default());
-    let mut state = sim.start_state(&plan.start_qpos);
-    let mut report = Vec::new();
-    let mut max_dev: f64 = 0.0;
     for (i, a) in plan.actions.iter().enumerate() {
         if a.qpos.len() != scene.nq {
             return Err(bad(format!("actions[{i}].qpos has {} entries, the scene's model has nq = {}", a.qpos.len(), scene.nq)));
@@ -274,13 +290,30 @@ pub fn replay(plan: &Plan, plan_path: &Path, loaded: &LoadedScene) -> Result<Rep
         if a.ctrl.iter().any(|c| !c.is_finite()) {
             return Err(bad(format!("actions[{i}].ctrl is not finite")));
         }
+    }
+    Ok(())
+}
+
+/// Re-simulates a plan in `engine` exactly as any client following guide part 2 would: reset,
+/// set `start_qpos` with zero velocity (MuJoCo: `mj_forward`), then per action `push_steps`
+/// steps with `ctrl` and `settle_steps` steps with zero control (no rest detection, no validity
+/// checks). Only the engine that made the plan reproduces it; the caller checks that.
+///
+/// # Errors
+/// A plan whose vectors do not fit the scene's model.
+pub fn replay(plan: &Plan, plan_path: &Path, scene: &Scene, engine: &mut dyn Engine) -> Result<ReplayReport, PlanError> {
+    check_fits(plan, plan_path, scene)?;
+    let sim = engine;
+    let mut state = sim.start_state(scene, &plan.start_qpos);
+    let mut report = Vec::new();
+    let mut max_dev: f64 = 0.0;
+    for (i, a) in plan.actions.iter().enumerate() {
         state = sim.run_open_loop(&state, a.ctrl, a.push_steps, a.settle_steps);
         let dev = state.qpos.iter().zip(&a.qpos).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
         let dev = if dev.is_nan() { f64::INFINITY } else { dev };
         max_dev = max_dev.max(dev);
         report.push(ReplayedAction { index: i, kind: a.kind, max_qpos_deviation: dev });
     }
-    let _ = sim.timestep();
     Ok(ReplayReport {
         actions: report,
         max_qpos_deviation: max_dev,

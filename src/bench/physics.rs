@@ -2,8 +2,8 @@
 //! step) against the bare `mj_step` calls it makes, on the same actions, interleaved.
 
 use crate::geometry::Pose2;
-use crate::physics::{Action, MujocoPropagator, PropagationSettings, Propagator, RestState};
-use crate::scene::LoadedScene;
+use crate::physics::{Action, Engine, RestState};
+use crate::scene::Scene;
 use rand::{Rng, SeedableRng};
 use serde::Serialize;
 use std::time::Instant;
@@ -11,6 +11,8 @@ use std::time::Instant;
 #[derive(Clone, Debug, Serialize)]
 pub struct PhysicsBench {
     pub scene: String,
+    /// The engine measured (`mujoco`, `rapier`).
+    pub engine: String,
     pub actions: usize,
     pub valid_actions: usize,
     pub mj_steps: u64,
@@ -26,12 +28,11 @@ pub struct PhysicsBench {
 
 /// Random actions (as the planners draw them) from the start state and from the states they
 /// reach, each run once through `propagate` and once as bare steps, alternating, `rounds` times.
-pub fn run(loaded: &LoadedScene, actions: usize, rounds: usize, seed: u64) -> PhysicsBench {
-    let mut sim = MujocoPropagator::new(loaded, PropagationSettings::default());
-    let start = sim.start_state(&loaded.scene.start_qpos);
+pub fn run(scene: &Scene, sim: &mut dyn Engine, actions: usize, rounds: usize, seed: u64) -> PhysicsBench {
+    let start = sim.start_state(scene, &scene.start_qpos);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let v = loaded.scene.robot.velocity_limits;
-    let dt = sim.timestep();
+    let v = scene.robot.velocity_limits;
+    let dt = scene.timestep;
     // Draw the workload once: (from state, action, push, settle).
     let mut work: Vec<(RestState, Action, u32, u32)> = Vec::with_capacity(actions);
     let mut state = start.clone();
@@ -54,11 +55,11 @@ pub fn run(loaded: &LoadedScene, actions: usize, rounds: usize, seed: u64) -> Ph
     let mut bare_steps = 0u64;
     for _ in 0..rounds {
         for (from, action, push, settle) in &work {
-            let before = sim.counters.mj_steps;
+            let before = sim.counters().mj_steps;
             let t = Instant::now();
             let p = sim.propagate(from, action);
             propagate_time += t.elapsed().as_secs_f64();
-            let made = sim.counters.mj_steps - before;
+            let made = sim.counters().mj_steps - before;
             steps += made;
             std::hint::black_box(&p);
             // The bare run: restore and exactly the steps propagate made (an invalid action
@@ -72,7 +73,8 @@ pub fn run(loaded: &LoadedScene, actions: usize, rounds: usize, seed: u64) -> Ph
         }
     }
     PhysicsBench {
-        scene: loaded.scene.path.display().to_string(),
+        scene: scene.path.display().to_string(),
+        engine: sim.kind().name().to_string(),
         actions,
         valid_actions: valid,
         mj_steps: steps,

@@ -3,7 +3,7 @@
 //! not depend on the thread count; finished trials are appended as JSON lines at once.
 
 use super::record::{Configuration, TrialRecord};
-use crate::physics::{MujocoPropagator, PropagationSettings};
+use crate::physics::{open_engine, EngineKind, PhysicsOverrides, PropagationSettings};
 use crate::planner::{self, Algorithm, PlannerParams, Silent};
 use crate::scene::LoadedScene;
 use rayon::prelude::*;
@@ -24,6 +24,10 @@ pub struct BenchPlan<'a> {
     /// scene's own `nudge_params`, under the budget (which is the same for every scene).
     pub params: Vec<PlannerParams>,
     pub settings: PropagationSettings,
+    /// The engine every trial plans in, and the contact overrides the scenes were opened with
+    /// (MuJoCo has applied them to the compiled models; rapier refuses any).
+    pub engine: EngineKind,
+    pub overrides: PhysicsOverrides,
     /// [`crate::physics::describe_physics`] of the scenes' overrides and `settings`, for the records.
     pub physics: String,
     pub base_seed: u64,
@@ -127,9 +131,9 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
     let guidance_name = if c.algorithm == "rrt" { "simple" } else { c.guidance.as_str() };
     let (mut generator, mut policy) = (plan.guidance)(loaded, guidance_name)?;
     let guidance = planner::Guidance { name: guidance_name.into(), generator: generator.as_mut(), policy: policy.as_mut() };
-    let mut sim = MujocoPropagator::new(loaded, plan.settings);
+    let mut sim = open_engine(plan.engine, loaded, &plan.overrides, plan.settings).map_err(|e| e.to_string())?;
     let params = &plan.params[job.scene];
-    let r = planner::plan(algorithm, &mut sim, guidance, params, seed, stop, &mut Silent);
+    let r = planner::plan(algorithm, &loaded.scene, sim.as_mut(), guidance, params, seed, stop, &mut Silent);
     let s = &r.stats;
     Ok(TrialRecord {
         scene: scene_name.clone(),

@@ -100,6 +100,10 @@ pub struct RunArgs {
     pub params: Vec<String>,
     #[arg(long, short)]
     pub quiet: bool,
+    /// The engine every trial plans in (a record of another engine than MuJoCo carries
+    /// `--engine NAME` first in its `physics`).
+    #[command(flatten)]
+    pub engine: super::EngineArg,
     /// The physics every trial runs with (recorded in each record's `physics`).
     #[command(flatten)]
     pub physics: PhysicsArgs,
@@ -172,6 +176,7 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
     let budget = super::plan::Budget { iterations: Some(args.iterations), time_limit_s: Some(args.time_cap), step_limit: Some(args.step_cap) };
     // Checked before any scene is read, so that a bad budget flag is named as such.
     super::plan::planner_params(None, None, &args.params, budget)?;
+    let engine = args.engine.kind()?;
     let overrides = args.physics.overrides()?;
     let settings = args.physics.settings()?;
     // --shard, else the Slurm array task this process is (nudge::shard has the precedence).
@@ -192,6 +197,8 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
             return Err(usage(format!("{}: two scenes named '{name}'", path.display())));
         }
         params.push(super::plan::planner_params(Some((path, &loaded.scene.planner_defaults)), None, &args.params, budget)?);
+        // Checked once here, so that a scene the engine cannot load fails before any trial.
+        nudge::physics::open_engine(engine, &loaded, &overrides, settings)?;
         scenes.push((name, loaded));
     }
     let inputs: Vec<(&std::path::Path, &'static str)> = args.scenes.iter().map(|s| (s.as_path(), "scene")).collect();
@@ -217,7 +224,9 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         trials: args.trials,
         params,
         settings,
-        physics: describe_flags(&overrides, &settings, &args.params),
+        physics: describe_flags(engine, &overrides, &settings, &args.params),
+        engine,
+        overrides: overrides.clone(),
         base_seed: args.seed,
         threads,
         shard,
@@ -332,8 +341,11 @@ fn report(args: ReportArgs) -> Result<Outcome, nudge::Error> {
 
 /// The flags a record carries: the physics that differ ([`nudge::physics::describe_physics`])
 /// and then each `--param`, in the order given.
-fn describe_flags(overrides: &nudge::physics::PhysicsOverrides, settings: &nudge::physics::PropagationSettings, params: &[String]) -> String {
+fn describe_flags(engine: nudge::physics::EngineKind, overrides: &nudge::physics::PhysicsOverrides, settings: &nudge::physics::PropagationSettings, params: &[String]) -> String {
     let mut flags = nudge::physics::describe_physics(overrides, settings);
+    if !engine.is_default() {
+        flags = if flags.is_empty() { format!("--engine {engine}") } else { format!("--engine {engine} {flags}") };
+    }
     for p in params {
         let p: String = p.split_whitespace().collect();
         flags = if flags.is_empty() { format!("--param {p}") } else { format!("{flags} --param {p}") };

@@ -1,4 +1,4 @@
-use super::Outcome;
+use super::{EngineArg, Outcome};
 use clap::Args;
 use nudge::physics::PhysicsOverrides;
 use std::path::PathBuf;
@@ -18,9 +18,12 @@ pub struct BenchPhysicsArgs {
     /// Print JSON lines instead of a table.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub engine: EngineArg,
 }
 
 pub fn run(args: BenchPhysicsArgs) -> Result<Outcome, nudge::Error> {
+    let engine = args.engine.kind()?;
     let mut scenes = args.scenes.clone();
     if scenes.is_empty() {
         let dir = PathBuf::from("scenes");
@@ -36,7 +39,8 @@ pub fn run(args: BenchPhysicsArgs) -> Result<Outcome, nudge::Error> {
     }
     for path in &scenes {
         let loaded = nudge::open_scene(path, &PhysicsOverrides::default())?;
-        let b = nudge::bench::physics::run(&loaded, args.actions, args.rounds, args.seed);
+        let mut sim = nudge::physics::open_engine(engine, &loaded, &PhysicsOverrides::default(), Default::default())?;
+        let b = nudge::bench::physics::run(&loaded.scene, sim.as_mut(), args.actions, args.rounds, args.seed);
         if args.json {
             println!("{}", serde_json::to_string(&b).expect("serialisable"));
         } else {

@@ -65,11 +65,12 @@ struct RobotReport {
 
 /// Problems of the start state that make planning from it impossible.
 pub fn start_problems(loaded: &nudge::scene::LoadedScene) -> Vec<String> {
-    use nudge::physics::{Contact, MujocoPropagator, Propagator};
+    use nudge::physics::Contact;
     let scene = &loaded.scene;
     let mut problems = Vec::new();
-    let mut sim = MujocoPropagator::new(loaded, Default::default());
-    let start = sim.start_state(&scene.start_qpos);
+    // The static checks of the scene conventions, made in MuJoCo whichever engine plans.
+    let mut sim = nudge::physics::mujoco_engine(loaded, Default::default());
+    let start = sim.start_state(scene, &scene.start_qpos);
     if !scene.workspace.contains(start.robot.x, start.robot.y) {
         problems.push("the robot starts outside the workspace".to_string());
     }

@@ -15,7 +15,7 @@ mod shortcut;
 mod simulate;
 
 use clap::{Parser, Subcommand};
-pub use physics_args::PhysicsArgs;
+pub use physics_args::{EngineArg, PhysicsArgs};
 
 /// What a command that ran to the end found.
 pub enum Outcome {

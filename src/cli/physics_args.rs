@@ -1,6 +1,6 @@
 use clap::Args;
 use nudge::physics::overrides::{parse_numbers, parse_object_friction};
-use nudge::physics::{PhysicsOverrides, PropagationSettings};
+use nudge::physics::{EngineKind, PhysicsOverrides, PropagationSettings};
 use std::collections::BTreeMap;
 
 /// Contact-model overrides applied to the compiled scene (recorded in plans) and the
@@ -81,4 +81,26 @@ impl PhysicsArgs {
         }
         Ok(PropagationSettings { rest_velocity: self.rest_velocity, t_max: self.t_max })
     }
+}
+
+/// Which engine a command simulates in.
+#[derive(Args, Debug, Clone)]
+pub struct EngineArg {
+    /// The physics engine: mujoco or rapier.
+    #[arg(long = "engine", value_name = "ENGINE", default_value = "mujoco")]
+    pub name: String,
+}
+
+impl EngineArg {
+    pub fn kind(&self) -> Result<EngineKind, nudge::Error> {
+        parse_engine("--engine", &self.name)
+    }
+}
+
+/// An engine name, or a usage error naming the flag and the engines there are.
+pub fn parse_engine(flag: &str, name: &str) -> Result<EngineKind, nudge::Error> {
+    EngineKind::from_name(name).ok_or_else(|| {
+        let known: Vec<&str> = EngineKind::ALL.iter().map(|e| e.name()).collect();
+        nudge::Error::Usage(format!("{flag} {name}: unknown engine (expected {})", known.join(" or ")))
+    })
 }

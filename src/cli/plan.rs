@@ -1,7 +1,7 @@
-use super::{Outcome, PhysicsArgs};
+use super::{EngineArg, Outcome, PhysicsArgs};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use nudge::physics::MujocoPropagator;
+use nudge::physics::{open_engine, Engine, Propagator};
 use nudge::plan::{self, Plan, PlanAction};
 use nudge::planner::{self, Algorithm, Guidance, PlannerParams, Progress};
 use std::path::PathBuf;
@@ -48,6 +48,8 @@ pub struct PlanArgs {
     /// No progress bar or messages (for scripts).
     #[arg(long, short)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub engine: EngineArg,
     #[command(flatten)]
     pub physics: PhysicsArgs,
 }
@@ -178,6 +180,7 @@ impl Progress for Bar {
 const MAX_THREADS: usize = 256;
 
 pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
+    let engine = args.engine.kind()?;
     let overrides = args.physics.overrides()?;
     let settings = args.physics.settings()?;
     let budget = Budget { iterations: args.iterations, time_limit_s: args.time_limit, step_limit: args.step_limit };
@@ -246,14 +249,14 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
         Some(b)
     };
     let mut progress = Bar { bar, total: params.iterations };
-    let mut sim = MujocoPropagator::new(&loaded, settings);
-    let mut helper_sims: Vec<MujocoPropagator> = (1..threads).map(|_| MujocoPropagator::new(&loaded, settings)).collect();
+    let mut sim = open_engine(engine, &loaded, &overrides, settings)?;
+    let mut helper_sims: Vec<Box<dyn Engine>> = (1..threads).map(|_| open_engine(engine, &loaded, &overrides, settings)).collect::<Result<_, _>>()?;
     let helpers = helper_sims
         .iter_mut()
         .zip(helper_guidance.iter_mut())
-        .map(|(sim, (generator, policy))| (sim, Guidance { name: guidance_name.clone(), generator: generator.as_mut(), policy: policy.as_mut() }))
+        .map(|(sim, (generator, policy))| (sim.as_mut() as &mut (dyn Propagator + Send), Guidance { name: guidance_name.clone(), generator: generator.as_mut(), policy: policy.as_mut() }))
         .collect();
-    let result = planner::plan_parallel(args.algorithm, &mut sim, guidance, helpers, &params, args.seed, &stop, &mut progress);
+    let result = planner::plan_parallel(args.algorithm, &loaded.scene, sim.as_mut(), guidance, helpers, &params, args.seed, &stop, &mut progress);
     if let Some(b) = &progress.bar {
         b.finish_and_clear();
     }
@@ -269,7 +272,7 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
         solved: result.solved,
         stats,
         actions,
-        ..Plan::new(&args.scene, &args.out, sha, overrides, scene.timestep, scene.start_qpos.clone())
+        ..Plan::new(&args.scene, &args.out, sha, overrides, scene.timestep, scene.start_qpos.clone()).with_engine(engine)
     };
     plan.write(&args.out)?;
     let s = &result.stats;

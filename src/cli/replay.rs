@@ -1,4 +1,5 @@
 use super::Outcome;
+use super::physics_args::parse_engine;
 use clap::Args;
 use nudge::plan::{self, Plan};
 use std::path::PathBuf;
@@ -18,10 +19,17 @@ pub struct ReplayArgs {
     /// Print the report as JSON.
     #[arg(long)]
     pub json: bool,
+    /// The engine to replay in; it must be the one that made the plan (the plan's `engine`,
+    /// which is also the default). `nudge crosscheck` replays in another engine.
+    #[arg(long)]
+    pub engine: Option<String>,
 }
 
 pub fn run(args: ReplayArgs) -> Result<Outcome, nudge::Error> {
     let plan = Plan::read(&args.plan)?;
+    if let Some(name) = &args.engine {
+        plan.check_engine(&args.plan, parse_engine("--engine", name)?)?;
+    }
     let scene_path = args.scene.clone().unwrap_or_else(|| plan.resolve_scene(&args.plan));
     plan.check_scene(&args.plan, &scene_path)?;
     let loaded = nudge::open_scene(&scene_path, &plan.physics_overrides).map_err(|e| match e {
@@ -35,7 +43,9 @@ pub fn run(args: ReplayArgs) -> Result<Outcome, nudge::Error> {
         }
         .into());
     }
-    let report = plan::replay(&plan, &args.plan, &loaded)?;
+    plan::check_fits(&plan, &args.plan, &loaded.scene)?;
+    let mut engine = nudge::physics::open_engine(plan.engine, &loaded, &plan.physics_overrides, Default::default())?;
+    let report = plan::replay(&plan, &args.plan, &loaded.scene, engine.as_mut())?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report).expect("serialisable"));
     } else {

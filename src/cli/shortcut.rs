@@ -3,7 +3,7 @@
 
 use super::Outcome;
 use clap::Args;
-use nudge::physics::{Action, MujocoPropagator, PropagationSettings};
+use nudge::physics::{open_engine, Action, PropagationSettings};
 use nudge::plan::{self, Plan, PlanAction};
 use nudge::planner::{self, Guidance, Progress};
 use std::path::PathBuf;
@@ -103,9 +103,10 @@ pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
         let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
     }
     let seed = args.seed.unwrap_or(input.seed);
-    let mut sim = MujocoPropagator::new(&loaded, PropagationSettings::default());
+    // Shortcutting re-propagates the plan: only in the engine that made it.
+    let mut sim = open_engine(input.engine, &loaded, &input.physics_overrides, PropagationSettings::default())?;
     let mut progress = Messages { quiet: args.quiet };
-    let result = planner::shortcut_existing(&mut sim, guidance, &params, seed, &stop, &actions, budget, &mut progress)
+    let result = planner::shortcut_existing(&loaded.scene, sim.as_mut(), guidance, &params, seed, &stop, &actions, budget, &mut progress)
         .map_err(|e| inconsistent(e.to_string()))?;
 
     let names: Vec<String> = scene.objects.iter().map(|o| o.name.clone()).collect();
@@ -120,7 +121,7 @@ pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
         solved: true,
         stats,
         actions: result.actions.iter().map(|s| PlanAction::new(s.kind, &s.action, s.settle_steps, &s.end, &names)).collect(),
-        ..Plan::new(&scene_path, &args.out, sha, input.physics_overrides.clone(), scene.timestep, scene.start_qpos.clone())
+        ..Plan::new(&scene_path, &args.out, sha, input.physics_overrides.clone(), scene.timestep, scene.start_qpos.clone()).with_engine(input.engine)
     };
     out.write(&args.out)?;
     if !args.quiet {

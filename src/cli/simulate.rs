@@ -1,6 +1,6 @@
-use super::{Outcome, PhysicsArgs};
+use super::{EngineArg, Outcome, PhysicsArgs};
 use clap::Args;
-use nudge::physics::{Action, MujocoPropagator, Propagator};
+use nudge::physics::{open_engine, Action};
 use nudge::plan::{self, ActionKind, Plan, PlanAction};
 use std::path::PathBuf;
 
@@ -15,6 +15,8 @@ pub struct SimulateArgs {
     /// Where to write the plan (nudge-plan/1 JSON).
     #[arg(long)]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub engine: EngineArg,
     #[command(flatten)]
     pub physics: PhysicsArgs,
 }
@@ -46,6 +48,7 @@ fn parse_action(text: &str, limits: &[[f64; 2]; 3]) -> Result<([f64; 3], f64), n
 
 pub fn run(args: SimulateArgs) -> Result<Outcome, nudge::Error> {
     nudge::files::check_output(&args.out, &[(&args.scene, "scene")])?;
+    let engine = args.engine.kind()?;
     let overrides = args.physics.overrides()?;
     let settings = args.physics.settings()?;
     let loaded = nudge::open_scene(&args.scene, &overrides)?;
@@ -53,13 +56,13 @@ pub fn run(args: SimulateArgs) -> Result<Outcome, nudge::Error> {
     let parsed: Vec<_> = args.actions.iter().map(|a| parse_action(a, &scene.robot.velocity_limits)).collect::<Result<_, _>>()?;
     let sha = plan::sha256_file(&args.scene).map_err(|e| nudge::Error::Io { path: args.scene.clone(), message: e.to_string() })?;
 
-    let mut sim = MujocoPropagator::new(&loaded, settings);
-    let mut state = sim.start_state(&scene.start_qpos);
+    let mut sim = open_engine(engine, &loaded, &overrides, settings)?;
+    let mut state = sim.start_state(&scene, &scene.start_qpos);
     let names: Vec<String> = scene.objects.iter().map(|o| o.name.clone()).collect();
     let mut actions = Vec::new();
     let mut failure = None;
     for (i, (ctrl, duration)) in parsed.iter().enumerate() {
-        let action = Action::from_duration(*ctrl, *duration, sim.timestep());
+        let action = Action::from_duration(*ctrl, *duration, scene.timestep);
         let p = sim.propagate(&state, &action);
         match p.outcome {
             Ok(end) => {
@@ -83,11 +86,11 @@ pub fn run(args: SimulateArgs) -> Result<Outcome, nudge::Error> {
         guidance: "none".into(),
         solved,
         stats: serde_json::json!({
-            "propagations": sim.counters.propagations,
-            "mj_steps": sim.counters.mj_steps,
+            "propagations": sim.counters().propagations,
+            "mj_steps": sim.counters().mj_steps,
         }),
         actions,
-        ..Plan::new(&args.scene, &args.out, sha, overrides, sim.timestep(), scene.start_qpos.clone())
+        ..Plan::new(&args.scene, &args.out, sha, overrides, scene.timestep, scene.start_qpos.clone()).with_engine(engine)
     };
     plan.write(&args.out)?;
     eprintln!("wrote {} ({} actions, {})", args.out.display(), plan.actions.len(), if solved { "every target in its goal" } else { "not every target in its goal" });

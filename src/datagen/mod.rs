@@ -25,7 +25,7 @@ pub mod npz;
 
 use crate::geometry::{wrap_angle, Pose2};
 use crate::guidance::simple::standard_normal;
-use crate::physics::{Action, Contact, MujocoPropagator, PropagationSettings, Propagator};
+use crate::physics::{mujoco_engine, Action, Contact, PropagationSettings};
 use crate::shard::Shard;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -242,11 +242,11 @@ fn run_task(settings: &DatagenSettings, parts: &WorldParts, task: usize, count: 
     let loaded = parts.build(&geom, &format!("datagen-{task}"))?;
     let scene = loaded.scene.clone();
     let props = scene.objects[0].properties;
-    let mut sim = MujocoPropagator::new(&loaded, PropagationSettings::default());
+    let mut sim = mujoco_engine(&loaded, PropagationSettings::default());
     let mut qpos = scene.start_qpos.clone();
     // The object at the origin, resting on the floor.
     qpos[scene.objects[0].qpos_adr + 2] = r.half_height;
-    let dt = sim.timestep();
+    let dt = scene.timestep;
     let limits = scene.robot.velocity_limits;
     let mut rows = Rows::default();
     for _ in 0..count {
@@ -262,7 +262,7 @@ fn run_task(settings: &DatagenSettings, parts: &WorldParts, task: usize, count: 
             let yaw = if rng.gen_bool(0.2) { rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI) } else { facing + 0.6 * standard_normal(&mut rng) };
             robot = Pose2::new(dist * dir[0], dist * dir[1], wrap_angle(yaw));
             scene.set_robot_pose(&robot, &mut qpos);
-            let s = sim.start_state(&qpos);
+            let s = sim.start_state(&scene, &qpos);
             if sim.robot_contact(&s, &robot) == Contact::Free {
                 start = Some(s);
                 break;

@@ -4,7 +4,7 @@
 use super::{ActionLimits, Generator, ObjectQuery, Policy};
 use crate::datagen::{DatagenError, WorldParts};
 use crate::geometry::Pose2;
-use crate::physics::{Action, Contact, MujocoPropagator, PropagationSettings, Propagator, RestState};
+use crate::physics::{mujoco_engine, Action, Contact, Engine, PropagationSettings, RestState};
 use crate::planner::steer;
 use crate::scene::LoadedScene;
 use rand::{Rng, SeedableRng};
@@ -92,19 +92,19 @@ fn desired_positions(n: usize, directions: [f64; 2], rng: &mut ChaCha8Rng) -> Ve
 /// the generated state itself.
 const APPROACH: f64 = 0.15;
 
-fn start_for(loaded: &LoadedScene, sim: &mut MujocoPropagator, goal: &Pose2) -> RestState {
+fn start_for(loaded: &LoadedScene, sim: &mut dyn Engine, goal: &Pose2) -> RestState {
     let scene = &loaded.scene;
     let mut qpos = scene.start_qpos.clone();
     qpos[scene.objects[0].qpos_adr + 2] = 0.03;
     for back in [APPROACH, 0.0] {
         let robot = goal.compose(&Pose2::new(-back, 0.0, 0.0));
         scene.set_robot_pose(&robot, &mut qpos);
-        let s = sim.start_state(&qpos);
+        let s = sim.start_state(scene, &qpos);
         if sim.robot_contact(&s, &robot) == Contact::Free {
             return s;
         }
     }
-    sim.start_state(&qpos)
+    sim.start_state(scene, &qpos)
 }
 
 /// Runs `n` attempts per class for each named guidance.
@@ -118,7 +118,7 @@ pub fn evaluate(parts: &WorldParts, guidances: &mut [(String, Box<dyn Generator 
         let loaded = parts.build_with(case.object_geom, case.extra, &format!("eval-{ci}"))?;
         let scene = loaded.scene.clone();
         let props = scene.objects[0].properties;
-        let mut sim = MujocoPropagator::new(&loaded, PropagationSettings::default());
+        let mut sim = mujoco_engine(&loaded, PropagationSettings::default());
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(ci as u64);
         let set = desired_positions(n, case.directions, &mut rng);
@@ -130,18 +130,18 @@ pub fn evaluate(parts: &WorldParts, guidances: &mut [(String, Box<dyn Generator 
             let digest = sha2::Sha256::digest(format!("nudge-eval/1 {ci} {name}").as_bytes());
             grng.set_stream(u64::from_le_bytes(digest[..8].try_into().expect("8 bytes")));
             let mut row = EvalRow { class: class.to_string(), guidance: name.clone(), attempts: n, closer: 0, mean_gain: 0.0, invalid: 0 };
-            let rest = start_for(&loaded, &mut sim, &Pose2::new(-1.0, 0.0, 0.0));
+            let rest = start_for(&loaded, sim.as_mut(), &Pose2::new(-1.0, 0.0, 0.0));
             for desired in &set {
                 let object = rest.objects[0];
                 let query = ObjectQuery { object, desired: *desired, properties: &props };
                 // The planner's QUERYGENERATOR: up to 5 samples, the first that is free.
                 let samples = generator.sample_many(&query, 5, &mut grng);
                 let goal = samples.iter().copied().find(|s| sim.robot_contact(&rest, s) == Contact::Free).unwrap_or(samples[0]);
-                let start = start_for(&loaded, &mut sim, &goal);
+                let start = start_for(&loaded, sim.as_mut(), &goal);
                 let mut state = start.clone();
                 let mut ok = true;
                 for c in steer(&start.robot, &goal, &limits, 6) {
-                    match sim.propagate(&state, &Action::from_duration(c.ctrl, c.duration, sim.timestep())).outcome {
+                    match sim.propagate(&state, &Action::from_duration(c.ctrl, c.duration, scene.timestep)).outcome {
                         Ok(s) => state = s,
                         Err(_) => {
                             ok = false;
@@ -153,7 +153,7 @@ pub fn evaluate(parts: &WorldParts, guidances: &mut [(String, Box<dyn Generator 
                 if ok {
                     let q = ObjectQuery { object: state.objects[0], desired: *desired, properties: &props };
                     let c = policy.action(&state.robot, &q, &limits);
-                    match sim.propagate(&state, &Action::from_duration(c.ctrl, c.duration, sim.timestep())).outcome {
+                    match sim.propagate(&state, &Action::from_duration(c.ctrl, c.duration, scene.timestep)).outcome {
                         Ok(s) => state = s,
                         Err(_) => ok = false,
                     }

@@ -1,13 +1,31 @@
-//! Propagating robot actions to rest states: the [`Propagator`] trait and its MuJoCo bridge.
+//! Propagating robot actions to rest states: the [`Propagator`] trait (what the planner needs),
+//! the [`Engine`] trait (what replay, pictures and cross-checks need besides), and the two
+//! bridges behind them, MuJoCo and rapier. This module and the scene reader are the only code
+//! that names an engine's types; everything else holds a `dyn Propagator` or a `dyn Engine`.
 
+mod engine;
 mod mujoco;
 pub mod overrides;
 
-pub use self::mujoco::{MujocoPropagator, StepCounters};
+pub use self::engine::{mujoco_engine, open_engine, Engine, EngineError, EngineKind};
+pub use self::mujoco::{mujoco_version, MujocoPropagator};
 pub use overrides::{OverrideError, PhysicsOverrides};
 
 use crate::geometry::Pose2;
+use crate::scene::Scene;
 use serde::{Deserialize, Serialize};
+
+/// Counts that noise cannot touch, for statistics and benchmarks. `mj_steps` counts the
+/// engine's steps of the scene's timestep, whichever engine runs (the name is the one plans and
+/// benchmark records have always used).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct StepCounters {
+    pub propagations: u64,
+    pub mj_steps: u64,
+    /// The part of `mj_steps` spent waiting for rest after pushes (ctrl = 0).
+    pub settle_steps: u64,
+    pub collision_queries: u64,
+}
 
 /// A robot action: a world-frame velocity `ctrl = (vx, vy, vyaw)` held for `push_steps` steps.
 /// Durations are integer steps of the model's timestep, as in OMPL's control planners.
@@ -28,14 +46,25 @@ impl Action {
     }
 }
 
-/// A scene at rest: the full MuJoCo integration state and the poses read from it.
+/// A scene at rest: the engine's full state and the poses read from it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RestState {
-    /// `mjSTATE_INTEGRATION` (qpos, qvel, act, warmstart, ctrl, time, ...); restores bit exact.
+    /// The engine's own full state, opaque outside it; restores are bit exact. MuJoCo:
+    /// `mjSTATE_INTEGRATION` (qpos, qvel, act, warmstart, ctrl, time, ...). Rapier: the
+    /// serialised rigid bodies, colliders, joints, broad and narrow phase and solver caches.
     pub integration: Vec<f64>,
+    /// In the scene's MuJoCo qpos layout whatever the engine (plans are read alike).
     pub qpos: Vec<f64>,
     pub robot: Pose2,
     pub objects: Vec<Pose2>,
+}
+
+impl RestState {
+    /// A state that is nothing but `qpos` (its own integration state): what an engine without
+    /// a state of its own, such as a test double, starts from.
+    pub fn from_qpos(scene: &Scene, qpos: &[f64]) -> RestState {
+        RestState { integration: qpos.to_vec(), qpos: qpos.to_vec(), robot: scene.robot_pose(qpos), objects: scene.object_poses(qpos) }
+    }
 }
 
 /// Why an action is invalid (guide part 2).
@@ -53,6 +82,10 @@ pub enum InvalidAction {
     NoRest { settle_limit: u32 },
     #[error("MuJoCo warned ({warning}) at step {step}")]
     MujocoWarning { warning: String, step: u32 },
+    /// Rapier found more contacts or constraints than it could solve, or a body went asleep
+    /// in the middle of a push (the counterpart of MuJoCo's warnings).
+    #[error("rapier failed ({what}) at step {step}")]
+    RapierFailure { what: String, step: u32 },
     #[error("the state became non-finite at step {step}")]
     NonFinite { step: u32 },
 }
@@ -75,11 +108,18 @@ pub enum Contact {
 }
 
 /// Forward-propagates actions from rest states to rest states (OMPL's `StatePropagator`).
-/// One required method; the defaults cover what not every engine can do.
+/// One required method; the defaults cover what not every engine can do. Steps are of the
+/// scene's timestep ([`Scene::timestep`]).
 pub trait Propagator {
     /// Restores `from`, applies `action`, lets the scene settle, and reports where it came to
     /// rest or why the action is invalid.
     fn propagate(&mut self, from: &RestState, action: &Action) -> Propagation;
+
+    /// The state a replaying client starts from: `qpos` with zero velocity. The default is the
+    /// bare configuration, for engines that keep no state beside it.
+    fn start_state(&mut self, scene: &Scene, qpos: &[f64]) -> RestState {
+        RestState::from_qpos(scene, qpos)
+    }
 
     /// What the robot would touch at `robot` with the objects of `at` (for transit checks).
     /// Engines without a static query report every pose free.
@@ -87,8 +127,20 @@ pub trait Propagator {
         Contact::Free
     }
 
-    /// The engine's step size, seconds.
-    fn timestep(&self) -> f64;
+    /// What the engine has done so far. Engines that count nothing report zeros, and then
+    /// step budgets never run out.
+    fn counters(&self) -> StepCounters {
+        StepCounters::default()
+    }
+
+    /// Sets the counters (a parallel search writes back the counts of the work it kept).
+    fn set_counters(&mut self, _counters: StepCounters) {}
+
+    /// The most settle steps one propagation may take (t_max in steps), for step budgets that
+    /// must not be overrun; 0 when the engine does not count steps.
+    fn settle_limit(&self) -> u32 {
+        0
+    }
 }
 
 /// Settings of the MuJoCo propagation (named, with documented defaults).
@@ -120,28 +172,7 @@ pub fn describe_physics(overrides: &PhysicsOverrides, settings: &PropagationSett
     if settings.t_max != defaults.t_max {
         flags.push(format!("--t-max {}", settings.t_max));
     }
-    let o = overrides;
-    let numbers = |v: &[f64]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
-    let optional: [(&str, Option<String>); 10] = [
-        ("cone", o.cone.clone()),
-        ("impratio", o.impratio.map(|v| v.to_string())),
-        ("noslip-iterations", o.noslip_iterations.map(|v| v.to_string())),
-        ("timestep", o.timestep.map(|v| v.to_string())),
-        ("integrator", o.integrator.clone()),
-        ("condim", o.condim.map(|v| v.to_string())),
-        ("torsional-friction", o.torsional_friction.map(|v| v.to_string())),
-        ("rolling-friction", o.rolling_friction.map(|v| v.to_string())),
-        ("solref", o.solref.map(|v| numbers(&v))),
-        ("solimp", o.solimp.map(|v| numbers(&v))),
-    ];
-    for (flag, value) in optional {
-        if let Some(v) = value {
-            flags.push(format!("--{flag} {v}"));
-        }
-    }
-    for (name, mu) in &o.object_friction {
-        flags.push(format!("--object-friction {name}={mu}"));
-    }
+    flags.extend(overrides.flags());
     flags.join(" ")
 }
 

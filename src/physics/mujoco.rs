@@ -1,6 +1,6 @@
 //! The MuJoCo bridge: one `MjData` per propagator over a model shared read-only.
 
-use super::{Action, Contact, InvalidAction, Propagation, PropagationSettings, Propagator, RestState};
+use super::{Action, Contact, Engine, EngineKind, InvalidAction, Propagation, PropagationSettings, Propagator, RestState, StepCounters};
 use crate::geometry::Pose2;
 use crate::scene::{LoadedScene, Scene};
 use mujoco_rs::mujoco_c as ffi;
@@ -18,14 +18,10 @@ enum GeomRole {
     Object(u16),
 }
 
-/// Counts that noise cannot touch, for statistics and benchmarks.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct StepCounters {
-    pub propagations: u64,
-    pub mj_steps: u64,
-    /// The part of `mj_steps` spent waiting for rest after pushes (ctrl = 0).
-    pub settle_steps: u64,
-    pub collision_queries: u64,
+/// The version string of the linked MuJoCo library.
+pub fn mujoco_version() -> String {
+    // SAFETY: MuJoCo returns a static NUL-terminated string.
+    unsafe { std::ffi::CStr::from_ptr(ffi::mj_versionString()) }.to_string_lossy().into_owned()
 }
 
 pub struct MujocoPropagator {
@@ -83,6 +79,10 @@ impl MujocoPropagator {
     }
     pub fn settle_limit(&self) -> u32 {
         self.settle_limit
+    }
+    /// The model's step size, seconds (the scene's timestep).
+    pub fn timestep(&self) -> f64 {
+        self.data.model().ffi().opt.timestep
     }
 
     /// The start state exactly as a replaying client builds it: reset, set qpos with zero
@@ -364,7 +364,37 @@ impl Propagator for MujocoPropagator {
         result
     }
 
-    fn timestep(&self) -> f64 {
-        self.data.model().ffi().opt.timestep
+    fn start_state(&mut self, _scene: &Scene, qpos: &[f64]) -> RestState {
+        MujocoPropagator::start_state(self, qpos)
+    }
+
+    fn counters(&self) -> StepCounters {
+        self.counters
+    }
+
+    fn set_counters(&mut self, counters: StepCounters) {
+        self.counters = counters;
+    }
+
+    fn settle_limit(&self) -> u32 {
+        self.settle_limit
+    }
+}
+
+impl Engine for MujocoPropagator {
+    fn kind(&self) -> EngineKind {
+        EngineKind::Mujoco
+    }
+
+    fn settings(&self) -> &PropagationSettings {
+        &self.settings
+    }
+
+    fn run_open_loop_with(&mut self, from: &RestState, ctrl: [f64; 3], push_steps: u32, settle_steps: u32, on_step: &mut dyn FnMut(&[f64])) -> RestState {
+        MujocoPropagator::run_open_loop_with(self, from, ctrl, push_steps, settle_steps, on_step)
+    }
+
+    fn object_obstacle_contacts(&mut self, state: &RestState) -> Vec<(String, String)> {
+        MujocoPropagator::object_obstacle_contacts(self, state)
     }
 }

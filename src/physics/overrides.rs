@@ -104,6 +104,35 @@ pub fn parse_numbers<const N: usize>(flag: &'static str, text: &str) -> Result<[
 }
 
 impl PhysicsOverrides {
+    /// The command-line flags that select these settings, in a fixed order (`--cone elliptic
+    /// --object-friction box=0.25`); empty when nothing is overridden.
+    pub fn flags(&self) -> Vec<String> {
+        let mut flags: Vec<String> = Vec::new();
+        let o = self;
+        let numbers = |v: &[f64]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+        let optional: [(&str, Option<String>); 10] = [
+            ("cone", o.cone.clone()),
+            ("impratio", o.impratio.map(|v| v.to_string())),
+            ("noslip-iterations", o.noslip_iterations.map(|v| v.to_string())),
+            ("timestep", o.timestep.map(|v| v.to_string())),
+            ("integrator", o.integrator.clone()),
+            ("condim", o.condim.map(|v| v.to_string())),
+            ("torsional-friction", o.torsional_friction.map(|v| v.to_string())),
+            ("rolling-friction", o.rolling_friction.map(|v| v.to_string())),
+            ("solref", o.solref.map(|v| numbers(&v))),
+            ("solimp", o.solimp.map(|v| numbers(&v))),
+        ];
+        for (flag, value) in optional {
+            if let Some(v) = value {
+                flags.push(format!("--{flag} {v}"));
+            }
+        }
+        for (name, mu) in &o.object_friction {
+            flags.push(format!("--object-friction {name}={mu}"));
+        }
+        flags
+    }
+
     pub fn is_empty(&self) -> bool {
         *self == PhysicsOverrides::default()
     }

@@ -5,7 +5,7 @@ use super::tree::{EdgeStep, Tree};
 use super::{PlannerParams, Stats};
 use crate::geometry::{wrap_angle, Pose2};
 use crate::guidance::{ActionLimits, Command, Generator, ObjectQuery, Policy};
-use crate::physics::{Action, Contact, MujocoPropagator, Propagator, RestState};
+use crate::physics::{Action, Contact, Propagator, RestState};
 use crate::plan::{objects_moved, ActionKind, MOVED_TOLERANCE};
 use crate::scene::Scene;
 use rand::{Rng, SeedableRng};
@@ -68,7 +68,7 @@ impl Progress for Silent {}
 /// own random numbers, the limits and statistics. A search has one; a parallel search has one
 /// per thread, all reading the same tree (see [`super::parallel`]).
 pub struct Explorer<'a> {
-    pub sim: &'a mut MujocoPropagator,
+    pub sim: &'a mut (dyn Propagator + Send),
     pub guidance: Guidance<'a>,
     pub params: &'a PlannerParams,
     pub scene: Arc<Scene>,
@@ -140,14 +140,13 @@ impl std::ops::DerefMut for Search<'_> {
 }
 
 impl<'a> Search<'a> {
-    pub fn new(sim: &'a mut MujocoPropagator, guidance: Guidance<'a>, params: &'a PlannerParams, seed: u64, stop: &'a AtomicBool) -> Self {
-        let scene = sim.scene().clone();
-        let root = sim.start_state(&scene.start_qpos);
+    pub fn new(scene: &Arc<Scene>, sim: &'a mut (dyn Propagator + Send), guidance: Guidance<'a>, params: &'a PlannerParams, seed: u64, stop: &'a AtomicBool) -> Self {
+        let root = sim.start_state(scene, &scene.start_qpos);
         let best = (scene.goal_distance(&root.objects), 0);
         let solution = scene.is_goal(&root.objects).then_some(0);
         let tree = Tree::new(root, MOVED_TOLERANCE, params.object_yaw_weight, params.robot_yaw_weight);
         Search {
-            ex: Explorer::new(sim, guidance, params, seed),
+            ex: Explorer::new(scene, sim, guidance, params, seed),
             tree,
             solution,
             best,
@@ -201,9 +200,9 @@ impl<'a> Search<'a> {
             Some(StopReason::Iterations)
         } else if self.params.time_limit_s > 0.0 && self.started.elapsed().as_secs_f64() > self.params.time_limit_s {
             Some(StopReason::TimeLimit)
-        } else if self.params.step_limit > 0 && self.sim.counters.mj_steps >= self.params.step_limit {
+        } else if self.params.step_limit > 0 && self.sim.counters().mj_steps >= self.params.step_limit {
             Some(StopReason::StepLimit)
-        } else if self.step_cap_until.is_some_and(|s| self.sim.counters.mj_steps >= s) {
+        } else if self.step_cap_until.is_some_and(|s| self.sim.counters().mj_steps >= s) {
             Some(StopReason::StepLimit)
         } else {
             None
@@ -228,8 +227,8 @@ impl<'a> Search<'a> {
         if self.solution.is_some() && self.stats.first_solution_iteration.is_none() {
             self.stats.first_solution_iteration = Some(iteration + 1);
             self.stats.first_solution_time_s = Some(self.started.elapsed().as_secs_f64());
-            self.stats.first_solution_mj_steps = Some(self.sim.counters.mj_steps);
-            self.stats.first_solution_propagations = Some(self.sim.counters.propagations);
+            self.stats.first_solution_mj_steps = Some(self.sim.counters().mj_steps);
+            self.stats.first_solution_propagations = Some(self.sim.counters().propagations);
         }
     }
 
@@ -242,7 +241,7 @@ impl<'a> Search<'a> {
     }
 
     pub fn finish_stats(&mut self) {
-        let c = self.sim.counters;
+        let c = self.sim.counters();
         self.stats.propagations = c.propagations;
         self.stats.mj_steps = c.mj_steps;
         self.stats.settle_steps = c.settle_steps;
@@ -292,14 +291,14 @@ impl<'a> Search<'a> {
 }
 
 impl<'a> Explorer<'a> {
-    pub fn new(sim: &'a mut MujocoPropagator, guidance: Guidance<'a>, params: &'a PlannerParams, seed: u64) -> Self {
-        let scene = sim.scene().clone();
+    pub fn new(scene: &Arc<Scene>, sim: &'a mut (dyn Propagator + Send), guidance: Guidance<'a>, params: &'a PlannerParams, seed: u64) -> Self {
+        let scene = scene.clone();
         let limits = ActionLimits { velocity: scene.robot.velocity_limits, duration: [params.min_duration, params.max_duration] };
         Explorer { sim, guidance, params, scene, limits, rng: ChaCha8Rng::seed_from_u64(seed), stats: Stats::default(), propagation_cap: None }
     }
 
     pub fn timestep(&self) -> f64 {
-        self.sim.timestep()
+        self.scene.timestep
     }
 
     /// Propagates one action from `state`; the rest state or `None` when it is invalid.
@@ -307,7 +306,7 @@ impl<'a> Explorer<'a> {
         let action = Action::from_duration(command.ctrl, command.duration, self.timestep());
         if let Some(cap) = self.propagation_cap {
             let most = action.push_steps as u64 + self.sim.settle_limit() as u64;
-            if self.sim.counters.mj_steps.saturating_add(most) > cap {
+            if self.sim.counters().mj_steps.saturating_add(most) > cap {
                 return None;
             }
         }

@@ -14,7 +14,9 @@ pub mod tree;
 pub use context::{steer, Explorer, Guidance, Progress, Search, Silent, StopReason};
 pub use params::{Algorithm, PlannerParams};
 
-use crate::physics::MujocoPropagator;
+use crate::physics::Propagator;
+use crate::scene::Scene;
+use std::sync::Arc;
 use serde::Serialize;
 use shortcut::{is_improvement, motion_steps, ShortcutStats};
 use std::sync::atomic::AtomicBool;
@@ -135,14 +137,15 @@ pub fn shortcut_budget(params: &PlannerParams, search_steps: u64) -> u64 {
 /// `improve_steps`, keeps searching anew for cheaper plans within that budget.
 pub fn plan<'a>(
     algorithm: Algorithm,
-    sim: &'a mut MujocoPropagator,
+    scene: &Arc<Scene>,
+    sim: &'a mut (dyn Propagator + Send),
     guidance: Guidance<'a>,
     params: &'a PlannerParams,
     seed: u64,
     stop: &'a AtomicBool,
     progress: &mut dyn Progress,
 ) -> PlanResult {
-    plan_parallel(algorithm, sim, guidance, Vec::new(), params, seed, stop, progress)
+    plan_parallel(algorithm, scene, sim, guidance, Vec::new(), params, seed, stop, progress)
 }
 
 /// [`plan`] on `1 + helpers.len()` threads, each helper with a propagator and guidance of its
@@ -151,17 +154,18 @@ pub fn plan<'a>(
 #[allow(clippy::too_many_arguments)]
 pub fn plan_parallel<'a>(
     algorithm: Algorithm,
-    sim: &'a mut MujocoPropagator,
+    scene: &Arc<Scene>,
+    sim: &'a mut (dyn Propagator + Send),
     guidance: Guidance<'a>,
-    helpers: Vec<(&'a mut MujocoPropagator, Guidance<'a>)>,
+    helpers: Vec<(&'a mut (dyn Propagator + Send), Guidance<'a>)>,
     params: &'a PlannerParams,
     seed: u64,
     stop: &'a AtomicBool,
     progress: &mut dyn Progress,
 ) -> PlanResult {
     let started = std::time::Instant::now();
-    let mut helpers: Vec<context::Explorer> = helpers.into_iter().map(|(sim, guidance)| context::Explorer::new(sim, guidance, params, seed)).collect();
-    let mut search = Search::new(sim, guidance, params, seed, stop);
+    let mut helpers: Vec<context::Explorer> = helpers.into_iter().map(|(sim, guidance)| context::Explorer::new(scene, sim, guidance, params, seed)).collect();
+    let mut search = Search::new(scene, sim, guidance, params, seed, stop);
     search.stats.threads = helpers.len() + 1;
     run_loop(algorithm, &mut search, &mut helpers, seed, progress);
     let (solved, node) = search.result_node();
@@ -227,7 +231,8 @@ impl std::fmt::Display for ReplanError {
 /// give the same result.
 #[allow(clippy::too_many_arguments)]
 pub fn shortcut_existing<'a>(
-    sim: &'a mut MujocoPropagator,
+    scene: &Arc<Scene>,
+    sim: &'a mut (dyn Propagator + Send),
     guidance: Guidance<'a>,
     params: &'a PlannerParams,
     seed: u64,
@@ -236,9 +241,8 @@ pub fn shortcut_existing<'a>(
     budget_steps: u64,
     progress: &mut dyn Progress,
 ) -> Result<PlanResult, ReplanError> {
-    use crate::physics::Propagator;
     let started = std::time::Instant::now();
-    let mut search = Search::new(sim, guidance, params, seed, stop);
+    let mut search = Search::new(scene, sim, guidance, params, seed, stop);
     search.stats.threads = 1;
     let start = search.tree.nodes[0].state.clone();
     let mut state = start.clone();
@@ -284,16 +288,16 @@ fn improve_seed(seed: u64, round: u64) -> u64 {
 /// solutions mostly extend its first one).
 fn improve(algorithm: Algorithm, search: &mut Search, helpers: &mut [context::Explorer], start: &crate::physics::RestState, mut best: Vec<EdgeStep>, seed: u64, progress: &mut dyn Progress) -> Vec<EdgeStep> {
     let params = search.params;
-    let steps0 = search.sim.counters.mj_steps;
+    let steps0 = search.sim.counters().mj_steps;
     let until = steps0.saturating_add(params.improve_steps);
     // The first search's tree and statistics are what the plan's stats describe.
     let (iterations, stop_reason) = (search.stats.iterations, search.stats.stop_reason);
     let first = search.take_tree();
     let mut round: u64 = 0;
-    while search.sim.counters.mj_steps < until && !search.interrupted() {
+    while search.sim.counters().mj_steps < until && !search.interrupted() {
         round += 1;
         search.stats.improve_searches += 1;
-        let steps_before = search.sim.counters.mj_steps;
+        let steps_before = search.sim.counters().mj_steps;
         let round_seed = improve_seed(seed, round);
         search.restart(round_seed, until);
         run_loop(algorithm, search, helpers, round_seed, &mut Silent);
@@ -302,15 +306,15 @@ fn improve(algorithm: Algorithm, search: &mut Search, helpers: &mut [context::Ex
             // A re-search that spent nothing, or ran into the run's own time or step limit,
             // ends improvement (the next would end the same way at once).
             let ended = matches!(search.stats.stop_reason, StopReason::TimeLimit | StopReason::Interrupted);
-            if ended || search.sim.counters.mj_steps == steps_before || (params.step_limit > 0 && search.sim.counters.mj_steps >= params.step_limit) {
+            if ended || search.sim.counters().mj_steps == steps_before || (params.step_limit > 0 && search.sim.counters().mj_steps >= params.step_limit) {
                 break;
             }
             continue;
         }
         search.stats.improve_solutions += 1;
         let path = search.tree.path_to(node);
-        let spent = search.sim.counters.mj_steps - steps_before;
-        let budget = shortcut_budget(params, spent).min(until.saturating_sub(search.sim.counters.mj_steps));
+        let spent = search.sim.counters().mj_steps - steps_before;
+        let budget = shortcut_budget(params, spent).min(until.saturating_sub(search.sim.counters().mj_steps));
         let mut sc = std::mem::take(&mut search.stats.shortcut);
         let candidate = shortcut::shortcut(search, start, path, budget, &mut sc, progress);
         search.stats.shortcut = sc;
@@ -324,6 +328,6 @@ fn improve(algorithm: Algorithm, search: &mut Search, helpers: &mut [context::Ex
     search.restore_tree(first);
     search.stats.iterations = iterations;
     search.stats.stop_reason = stop_reason;
-    search.stats.improve_mj_steps = search.sim.counters.mj_steps - steps0;
+    search.stats.improve_mj_steps = search.sim.counters().mj_steps - steps0;
     best
 }

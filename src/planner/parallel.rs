@@ -45,7 +45,7 @@ struct Counts {
 impl Counts {
     fn of(ex: &Explorer) -> Counts {
         let s = &ex.stats;
-        Counts { steps: ex.sim.counters, invalid_propagations: s.invalid_propagations, generator_queries: s.generator_queries, generator_samples: s.generator_samples, policy_queries: s.policy_queries }
+        Counts { steps: ex.sim.counters(), invalid_propagations: s.invalid_propagations, generator_queries: s.generator_queries, generator_samples: s.generator_samples, policy_queries: s.policy_queries }
     }
 
     fn since(&self, before: &Counts) -> Counts {
@@ -74,7 +74,7 @@ impl Counts {
     fn apply(&self, base: &Counts, ex: &mut Explorer) {
         let mut total = *base;
         total.add(self);
-        ex.sim.counters = total.steps;
+        ex.sim.set_counters(total.steps);
         ex.stats.invalid_propagations = total.invalid_propagations;
         ex.stats.generator_queries = total.generator_queries;
         ex.stats.generator_samples = total.generator_samples;

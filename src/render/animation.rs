@@ -1,11 +1,11 @@
 //! Re-simulating a plan for its animation: the plan replayed open loop through
-//! [`MujocoPropagator::run_open_loop_with`] exactly as `nudge replay` does (push steps with
+//! [`Engine::run_open_loop_with`] exactly as `nudge replay` does (push steps with
 //! `ctrl`, then the recorded settle steps), sampling the state every `frame_every_steps` steps
 //! of the whole plan, so pushes and settling are seen, not only the rest states.
 
-use crate::physics::MujocoPropagator;
+use crate::physics::Engine;
 use crate::plan::{ActionKind, Plan};
-use crate::scene::LoadedScene;
+use crate::scene::Scene;
 
 /// One sampled state.
 #[derive(Clone, Debug, PartialEq)]
@@ -18,14 +18,14 @@ pub struct Sample {
 }
 
 /// Samples the plan's motion: the start state, every `every`-th step, and the final state.
-pub fn sample_plan(loaded: &LoadedScene, plan: &Plan, every: u32) -> Vec<Sample> {
+pub fn sample_plan(scene: &Scene, engine: &mut dyn Engine, plan: &Plan, every: u32) -> Vec<Sample> {
     let every = every.max(1) as u64;
-    let mut sim = MujocoPropagator::new(loaded, Default::default());
-    let mut state = sim.start_state(&plan.start_qpos);
+    let sim = engine;
+    let mut state = sim.start_state(scene, &plan.start_qpos);
     let mut out = vec![Sample { qpos: state.qpos.clone(), step: 0, action: None }];
     let mut step = 0u64;
     for (k, a) in plan.actions.iter().enumerate() {
-        state = sim.run_open_loop_with(&state, a.ctrl, a.push_steps, a.settle_steps, |qpos| {
+        state = sim.run_open_loop_with(&state, a.ctrl, a.push_steps, a.settle_steps, &mut |qpos: &[f64]| {
             step += 1;
             if step % every == 0 {
                 out.push(Sample { qpos: qpos.to_vec(), step, action: Some(k) });

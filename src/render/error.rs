@@ -15,4 +15,7 @@ pub enum RenderError {
     InvalidOptions { path: PathBuf, message: String },
     #[error("{path}: the plan does not fit the scene: {message}")]
     PlanMismatch { path: PathBuf, message: String },
+    /// The plan's engine cannot run the scene (an animation re-simulates it there).
+    #[error(transparent)]
+    Engine(#[from] crate::physics::EngineError),
 }

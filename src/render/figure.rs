@@ -84,7 +84,7 @@ fn footprint_shape(view: &View, f: &Footprint) -> Shape {
 impl<'a> Figure<'a> {
     fn with_entries(loaded: &'a LoadedScene, opts: &RenderOptions, mut extra: Vec<LegendEntry>, top_strip: bool) -> Figure<'a> {
         let scene: &Scene = &loaded.scene;
-        let shapes = SceneShapes::new(loaded);
+        let shapes = loaded.scene.shapes.clone();
         let line = super::layout::line_width(opts.width_px);
         let mut entries = vec![LegendEntry::area("Robot", Some(palette::ROBOT), Some(Stroke::solid(palette::ROBOT.shade(0.35), line)))];
         if scene.objects.iter().any(|o| o.is_target()) {

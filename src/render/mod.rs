@@ -24,7 +24,7 @@ pub mod drawing;
 mod error;
 pub mod figure;
 pub mod font;
-pub mod footprint;
+pub use crate::scene::footprint;
 pub mod gif_writer;
 pub mod layout;
 pub mod legend;
@@ -185,8 +185,9 @@ pub fn render_scene(loaded: &LoadedScene, out: &Path, opts: &RenderOptions) -> R
 
 /// Draws a plan: start poses faded, end poses solid, the robot's path through its rest poses
 /// with its outline after each action, goal regions, obstacles and the workspace. For .gif the
-/// plan is re-simulated through [`crate::physics::MujocoPropagator::run_open_loop_with`] (as a
-/// replay: push steps, then the recorded settle steps) with a frame every
+/// plan is re-simulated in the engine that made it, through
+/// [`crate::physics::Engine::run_open_loop_with`] (as a replay: push steps, then the recorded
+/// settle steps) with a frame every
 /// `opts.frame_every_steps` steps, played at `opts.fps`; the first frame is held half a second
 /// and the last one two seconds.
 ///
@@ -200,9 +201,10 @@ pub fn render_plan(loaded: &LoadedScene, plan: &Plan, out: &Path, opts: &RenderO
     if format != Format::Gif {
         return write_still(&figure::plan_picture(loaded, plan, opts), out, format);
     }
-    let samples = animation::sample_plan(loaded, plan, opts.frame_every_steps);
+    let mut engine = crate::physics::open_engine(plan.engine, loaded, &plan.physics_overrides, Default::default())?;
+    let samples = animation::sample_plan(&loaded.scene, engine.as_mut(), plan, opts.frame_every_steps);
     let anim = figure::Animation::new(loaded, plan, opts);
-    let timestep = loaded.model.ffi().opt.timestep;
+    let timestep = loaded.scene.timestep;
     let (w, h) = (anim.layout().width, anim.layout().height);
     if h > u16::MAX as u32 {
         return Err(RenderError::InvalidOptions { path: out.into(), message: format!("the picture would be {h} px high, more than a GIF allows") });

@@ -297,7 +297,7 @@ fn shapes_scene() -> LoadedScene {
 fn every_obstacle_shape_is_drawn_by_its_true_footprint() {
     use footprint::Footprint;
     let loaded = shapes_scene();
-    let shapes = footprint::SceneShapes::new(&loaded);
+    let shapes = loaded.scene.shapes.clone();
     let by_name = |n: &str| {
         let i = loaded.scene.obstacles.iter().position(|o| o.name == n).unwrap();
         shapes.obstacles[i].clone()

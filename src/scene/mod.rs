@@ -2,6 +2,7 @@
 //! obstacles, goals, workspace and start state, per the nudge scene conventions (version 1).
 
 mod error;
+pub mod footprint;
 pub mod mjcf;
 mod region;
 
@@ -170,6 +171,10 @@ pub struct Scene {
     pub robot: Robot,
     pub objects: Vec<Object>,
     pub obstacles: Vec<Obstacle>,
+    /// Top-down footprints of the robot's, objects' and obstacles' collision geoms (for
+    /// pictures; not part of `inspect --json`).
+    #[serde(skip)]
+    pub shapes: footprint::SceneShapes,
     /// Things the scene says that it probably does not mean (one line each; `inspect` and
     /// `plan` print them): a static obstacle the robot cannot collide with but objects can.
     pub warnings: Vec<String>,
@@ -222,10 +227,11 @@ impl Scene {
     }
 }
 
-/// A compiled scene: the MuJoCo model (shared read-only) and what was read from it.
+/// A compiled scene: what was read from it, and the compiled MuJoCo model (shared read-only),
+/// which only the scene reader and the MuJoCo bridge look at.
 #[derive(Clone)]
 pub struct LoadedScene {
-    pub model: Arc<MjModel>,
+    pub(crate) model: Arc<MjModel>,
     pub scene: Arc<Scene>,
 }
 
@@ -519,23 +525,26 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
         return Err(err("option".into(), &format!("timestep {timestep} s is outside [{MIN_TIMESTEP}, {MAX_TIMESTEP}] s (finer makes every action take millions of steps, coarser breaks contact)")));
     }
 
+    let robot = Robot {
+        body: robot_body,
+        qpos: robot_qpos,
+        dof: robot_dof,
+        actuators,
+        velocity_limits: limits,
+        origin: [v.body_pos(robot_body)[0], v.body_pos(robot_body)[1], v.body_pos(robot_body)[2]],
+        geoms: robot_geoms,
+        half_extents: robot_half,
+        bbox_center: robot_center,
+        push_face,
+        signature,
+    };
+    let shapes = footprint::SceneShapes::new(&v, &robot, &objects, &obstacles);
     Ok(Scene {
         path: path.to_path_buf(),
         model_name: path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
         timestep: v.m.opt.timestep,
-        robot: Robot {
-            body: robot_body,
-            qpos: robot_qpos,
-            dof: robot_dof,
-            actuators,
-            velocity_limits: limits,
-            origin: [v.body_pos(robot_body)[0], v.body_pos(robot_body)[1], v.body_pos(robot_body)[2]],
-            geoms: robot_geoms,
-            half_extents: robot_half,
-            bbox_center: robot_center,
-            push_face,
-            signature,
-        },
+        robot,
+        shapes,
         objects,
         obstacles,
         warnings,

@@ -29,7 +29,7 @@
 
 use super::{furthest_first, is_improvement, line_is_clear, line_is_free, steer_chain, steer_line, transit, Budget, Touch};
 use crate::geometry::Pose2;
-use crate::physics::{Contact, Propagator, RestState};
+use crate::physics::{Contact, RestState};
 use crate::planner::context::Search;
 use crate::planner::tree::EdgeStep;
 
@@ -506,7 +506,7 @@ mod tests {
         let params = PlannerParams::default();
         let stop = std::sync::atomic::AtomicBool::new(false);
         let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
-        let search = Search::new(&mut sim, guidance, &params, 1, &stop);
+        let search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
         let start = search.tree.nodes[0].state.clone();
         // abc: cylinder_b's goal lies on the straight paths of box_a and wide_box_c, so it goes last.
         let e = |object: usize| Episode { object, waypoints: vec![[0.0, 0.0]] };

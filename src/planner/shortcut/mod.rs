@@ -24,7 +24,7 @@ mod transit;
 use super::context::{Progress, Search};
 use super::tree::EdgeStep;
 use crate::geometry::{wrap_angle, Pose2};
-use crate::physics::{Contact, Propagator, RestState};
+use crate::physics::{Contact, RestState};
 use crate::plan::ActionKind;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -109,21 +109,21 @@ impl Budget {
     pub fn new(search: &Search, steps: u64, wall_cap_s: f64) -> Budget {
         // A cap too large for the clock is no cap.
         let deadline = if wall_cap_s > 0.0 { std::time::Duration::try_from_secs_f64(wall_cap_s).ok().and_then(|d| Instant::now().checked_add(d)) } else { None };
-        Budget { until_steps: search.sim.counters.mj_steps.saturating_add(steps), deadline, wall_cap_hit: false }
+        Budget { until_steps: search.sim.counters().mj_steps.saturating_add(steps), deadline, wall_cap_hit: false }
     }
 
     /// A budget of `fraction` of what is left of this one (same wall-clock cap): a shortcutter
     /// that could spend it all on candidates leaves the rest to the others.
     pub fn share(&self, search: &Search, fraction: f64) -> Budget {
-        let left = self.until_steps.saturating_sub(search.sim.counters.mj_steps);
-        Budget { until_steps: search.sim.counters.mj_steps + (left as f64 * fraction) as u64, deadline: self.deadline, wall_cap_hit: false }
+        let left = self.until_steps.saturating_sub(search.sim.counters().mj_steps);
+        Budget { until_steps: search.sim.counters().mj_steps + (left as f64 * fraction) as u64, deadline: self.deadline, wall_cap_hit: false }
     }
 
     /// Whether no more may be spent: fewer steps left than the longest action can take (its
     /// longest push and settling), Ctrl-C, or the wall-clock cap.
     pub fn exhausted(&mut self, search: &Search) -> bool {
         let most = search.limits.duration[1] / search.timestep() + search.sim.settle_limit() as f64;
-        if search.sim.counters.mj_steps as f64 + most > self.until_steps as f64 || search.interrupted() {
+        if search.sim.counters().mj_steps as f64 + most > self.until_steps as f64 || search.interrupted() {
             return true;
         }
         if self.deadline.is_some_and(|d| Instant::now() >= d) {
@@ -275,8 +275,8 @@ pub fn shortcut(search: &mut Search, start: &RestState, actions: Vec<EdgeStep>, 
 
 /// [`shortcut`] with the given shortcutters instead of the parameters' list.
 pub fn shortcut_with(search: &mut Search, passes: &[Shortcutter], start: &RestState, mut actions: Vec<EdgeStep>, budget_steps: u64, stats: &mut ShortcutStats, progress: &mut dyn Progress) -> Vec<EdgeStep> {
-    let steps0 = search.sim.counters.mj_steps;
-    let props0 = search.sim.counters.propagations;
+    let steps0 = search.sim.counters().mj_steps;
+    let props0 = search.sim.counters().propagations;
     let mut budget = Budget::new(search, budget_steps, search.params.shortcut_time_s);
     stats.budget_steps += budget_steps;
     search.propagation_cap = Some(budget.until_steps);
@@ -311,8 +311,8 @@ pub fn shortcut_with(search: &mut Search, passes: &[Shortcutter], start: &RestSt
         }
     }
     search.propagation_cap = None;
-    stats.mj_steps += search.sim.counters.mj_steps - steps0;
-    stats.propagations += search.sim.counters.propagations - props0;
+    stats.mj_steps += search.sim.counters().mj_steps - steps0;
+    stats.propagations += search.sim.counters().propagations - props0;
     stats.wall_cap_hit |= budget.wall_cap_hit;
     actions
 }
@@ -446,7 +446,7 @@ mod properties {
             let stop = AtomicBool::new(false);
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
             let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
-            let mut search = Search::new(&mut sim, guidance, &params, seed, &stop);
+            let mut search = Search::new(&loaded.scene, &mut sim, guidance, &params, seed, &stop);
             crate::planner::search_loop(crate::planner::Algorithm::SliceRrt, &mut search, &mut Silent);
             let start = search.tree.nodes[0].state.clone();
             for _ in 0..4 {
@@ -476,7 +476,7 @@ mod properties {
         let params = PlannerParams { iterations: 3000, time_limit_s: 0.0, shortcut_time_s: 0.0, ..Default::default() };
         let stop = AtomicBool::new(false);
         let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
-        let mut search = Search::new(&mut sim, guidance, &params, 1, &stop);
+        let mut search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
         crate::planner::search_loop(crate::planner::Algorithm::SliceRrt, &mut search, &mut Silent);
         let start = search.tree.nodes[0].state.clone();
         let (_, node) = search.result_node();

@@ -9,7 +9,7 @@
 
 use super::{line_is_free, Touch};
 use crate::geometry::Pose2;
-use crate::physics::{Contact, Propagator, RestState};
+use crate::physics::{Contact, RestState};
 use crate::planner::context::Search;
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
@@ -210,14 +210,14 @@ mod tests {
         let params = PlannerParams::default();
         let stop = AtomicBool::new(false);
         let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
-        let mut search = Search::new(&mut sim, guidance, &params, 1, &stop);
+        let mut search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
         let at = search.tree.nodes[0].state.clone();
         // From the start, left of slalom's first wall, to a pose right of it.
         let (start, goal) = (at.robot, Pose2::new(1.0, 0.0, 0.0));
         assert!(!line_is_free(&mut search, &at, &start, &goal, Touch::Only(0)), "the test needs a wall in the way");
-        let steps = search.sim.counters.mj_steps;
+        let steps = search.sim.counters().mj_steps;
         let route = route(&mut search, &at, &start, &goal, Ends { first: Touch::Only(0), last: Touch::Nothing }).expect("a way round the wall");
-        assert_eq!(search.sim.counters.mj_steps, steps, "a route is found by collision queries alone");
+        assert_eq!(search.sim.counters().mj_steps, steps, "a route is found by collision queries alone");
         assert_eq!(*route.last().unwrap(), goal);
         assert!(route.len() <= 5, "string pulling leaves a few lines: {route:?}");
         let mut a = start;

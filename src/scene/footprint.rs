@@ -8,9 +8,8 @@
 //! lying cylinders rectangles; ellipsoids are sampled; meshes are the hull of their vertices;
 //! other types fall back to the hull of their bounding box.
 
+use super::mjcf::ModelView;
 use crate::geometry::Pose2;
-use crate::scene::mjcf::ModelView;
-use crate::scene::LoadedScene;
 use mujoco_rs::mujoco_c as ffi;
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
@@ -57,8 +56,9 @@ impl Footprint {
     }
 }
 
-/// The footprints of everything that is drawn, computed once per scene.
-#[derive(Clone, Debug)]
+/// The footprints of everything that is drawn, computed once per scene (when it is read), so
+/// that pictures need no engine.
+#[derive(Clone, Debug, Default)]
 pub struct SceneShapes {
     /// In the robot body frame.
     pub robot: Vec<Footprint>,
@@ -69,14 +69,12 @@ pub struct SceneShapes {
 }
 
 impl SceneShapes {
-    pub fn new(loaded: &LoadedScene) -> SceneShapes {
-        let v = ModelView::new(&loaded.model);
-        let scene = &loaded.scene;
-        let of = |geoms: &[usize], body: usize| geoms.iter().filter_map(|&g| geom_footprint(&v, g, body)).collect::<Vec<_>>();
+    pub(super) fn new(v: &ModelView, robot: &super::Robot, objects: &[super::Object], obstacles: &[super::Obstacle]) -> SceneShapes {
+        let of = |geoms: &[usize], body: usize| geoms.iter().filter_map(|&g| geom_footprint(v, g, body)).collect::<Vec<_>>();
         SceneShapes {
-            robot: of(&scene.robot.geoms, scene.robot.body),
-            objects: scene.objects.iter().map(|o| of(&o.geoms, o.body)).collect(),
-            obstacles: scene.obstacles.iter().filter_map(|o| geom_footprint(&v, o.geom, 0)).collect(),
+            robot: of(&robot.geoms, robot.body),
+            objects: objects.iter().map(|o| of(&o.geoms, o.body)).collect(),
+            obstacles: obstacles.iter().filter_map(|o| geom_footprint(v, o.geom, 0)).collect(),
         }
     }
 }
@@ -227,7 +225,7 @@ mod tests {
     #[test]
     fn push_one_footprints_are_true_sizes() {
         let loaded = crate::scene::load(Path::new("scenes/push_one.xml")).expect("scene loads");
-        let shapes = SceneShapes::new(&loaded);
+        let shapes = loaded.scene.shapes.clone();
         // The gripper: palm 4 x 17 cm and two fingers 10 x 2.4 cm, all rectangles.
         assert_eq!(shapes.robot.len(), 3);
         for f in &shapes.robot {
@@ -246,7 +244,7 @@ mod tests {
     #[test]
     fn wall_obstacle_is_its_rectangle_in_the_world() {
         let loaded = crate::scene::load(Path::new("scenes/two_boxes_wall.xml")).expect("scene loads");
-        let shapes = SceneShapes::new(&loaded);
+        let shapes = loaded.scene.shapes.clone();
         assert_eq!(shapes.obstacles.len(), 1);
         let (lo, hi) = shapes.obstacles[0].bounds();
         assert!((lo[0] - 0.77).abs() < 1e-9 && (hi[0] - 0.83).abs() < 1e-9 && (lo[1] + 0.25).abs() < 1e-9 && (hi[1] - 0.25).abs() < 1e-9);
