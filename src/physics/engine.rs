@@ -34,7 +34,7 @@ impl EngineKind {
     pub fn version(self) -> String {
         match self {
             EngineKind::Mujoco => super::mujoco_version(),
-            EngineKind::Rapier => "0.36.1".to_string(),
+            EngineKind::Rapier => super::rapier::RAPIER_VERSION.to_string(),
         }
     }
 
@@ -102,7 +102,7 @@ pub fn open_engine(kind: EngineKind, loaded: &LoadedScene, overrides: &PhysicsOv
             if let Some(flag) = overrides.flags().into_iter().next() {
                 return Err(EngineError::UnsupportedOverride { flag });
             }
-            Err(EngineError::RapierLoad { path: loaded.scene.path.clone(), element: "the scene".into(), message: "the rapier bridge is not in this build yet".into() })
+            Ok(Box::new(super::rapier::RapierPropagator::new(&loaded.scene, settings)?))
         }
     }
 }

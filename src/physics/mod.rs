@@ -6,9 +6,11 @@
 mod engine;
 mod mujoco;
 pub mod overrides;
+mod rapier;
 
 pub use self::engine::{mujoco_engine, open_engine, Engine, EngineError, EngineKind};
 pub use self::mujoco::{mujoco_version, MujocoPropagator};
+pub use self::rapier::{RapierPropagator, RAPIER_VERSION};
 pub use overrides::{OverrideError, PhysicsOverrides};
 
 use crate::geometry::Pose2;
@@ -82,10 +84,6 @@ pub enum InvalidAction {
     NoRest { settle_limit: u32 },
     #[error("MuJoCo warned ({warning}) at step {step}")]
     MujocoWarning { warning: String, step: u32 },
-    /// Rapier found more contacts or constraints than it could solve, or a body went asleep
-    /// in the middle of a push (the counterpart of MuJoCo's warnings).
-    #[error("rapier failed ({what}) at step {step}")]
-    RapierFailure { what: String, step: u32 },
     #[error("the state became non-finite at step {step}")]
     NonFinite { step: u32 },
 }

@@ -298,6 +298,9 @@ impl<'a> ModelView<'a> {
     array!(actuator_biasprm, actuator_biasprm, f64, nu, ffi::mjNBIAS as usize);
     array!(actuator_ctrllimited, actuator_ctrllimited, bool, nu, 1);
     array!(actuator_ctrlrange, actuator_ctrlrange, f64, nu, 2);
+    array!(actuator_forcelimited, actuator_forcelimited, bool, nu, 1);
+    array!(actuator_forcerange, actuator_forcerange, f64, nu, 2);
+    array!(dof_damping, dof_damping, f64, nv, 1);
     array!(pair_geom1, pair_geom1, i32, npair, 1);
     array!(pair_geom2, pair_geom2, i32, npair, 1);
     array!(pair_friction, pair_friction, f64, npair, 5);

@@ -52,6 +52,21 @@ pub struct Robot {
     /// sha256 of the robot's compiled geometry, masses and actuators: learned models record
     /// the signature of the robot they were trained for, and are used only for that robot.
     pub signature: String,
+    /// How the velocity actuators drive the joints, for engines that emulate them.
+    #[serde(skip)]
+    pub drive: RobotDrive,
+}
+
+/// The robot's velocity actuators and joint damping, per joint (x, y, yaw): the generalized
+/// force is `clamp(gain * (ctrl - qvel), force_range) - damping * qvel`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RobotDrive {
+    /// The actuators' `kv`.
+    pub gain: [f64; 3],
+    /// The actuators' `forcerange` (infinite when not force-limited).
+    pub force_range: [[f64; 2]; 3],
+    /// The joints' `damping`.
+    pub damping: [f64; 3],
 }
 
 /// How a movable object is jointed.
@@ -302,6 +317,7 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
     }
     let mut actuators = [0usize; 3];
     let mut limits = [[0.0; 2]; 3];
+    let mut drive = RobotDrive::default();
     for (k, act_name) in ["robot_vx", "robot_vy", "robot_vyaw"].iter().enumerate() {
         let a = (0..v.nu())
             .find(|&a| v.actuator_name(a) == *act_name)
@@ -324,6 +340,9 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
         }
         actuators[k] = a;
         limits[k] = [r[0], r[1]];
+        drive.gain[k] = kv;
+        drive.force_range[k] = if v.actuator_forcelimited(a)[0] { [v.actuator_forcerange(a)[0], v.actuator_forcerange(a)[1]] } else { [f64::NEG_INFINITY, f64::INFINITY] };
+        drive.damping[k] = v.dof_damping(robot_dof[k])[0];
     }
     // A plan's `ctrl` is the model's whole control vector: replaying clients set it as is.
     if v.nu() != 3 || actuators != [0, 1, 2] {
@@ -537,6 +556,7 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
         bbox_center: robot_center,
         push_face,
         signature,
+        drive,
     };
     let shapes = footprint::SceneShapes::new(&v, &robot, &objects, &obstacles);
     Ok(Scene {

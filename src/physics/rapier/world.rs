@@ -1,0 +1,181 @@
+//! The rapier world of a scene, built once: `rapier3d-mjcf` reads the MJCF file (includes,
+//! defaults and classes, geoms with their friction and contype/conaffinity), and nudge then
+//! turns its bodies into what the scene conventions say they are, instead of keeping the
+//! loader's joints:
+//! - the robot (body `robot`, slide x, slide y, hinge z) becomes a dynamic body that moves in
+//!   x, y and turns about z only, driven by the velocity actuators' law (see the bridge);
+//! - a movable object with a free joint becomes a free dynamic body; one with slide x, y, z and
+//!   hinge z a dynamic body that may turn only about z;
+//! - every other body is fixed (the world's geoms, the floor, static obstacles).
+//!
+//! Every collider combines friction by the larger of the two coefficients (MuJoCo's rule when
+//! no geom has a higher priority) and has no restitution (MuJoCo has none).
+
+use super::super::EngineError;
+use crate::scene::{ObjectJoints, Scene};
+use rapier3d::prelude::*;
+use rapier3d_mjcf::{MjcfLoaderOptions, MjcfRobot};
+use std::collections::HashMap;
+
+/// What a collider stands for in the scene conventions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Role {
+    Robot,
+    Object(usize),
+    /// A static obstacle (index into [`World::obstacle_labels`]).
+    Obstacle(usize),
+    Floor,
+}
+
+/// The rapier bodies of the robot or of one object.
+#[derive(Clone, Debug)]
+pub(super) struct MovingBody {
+    pub handle: RigidBodyHandle,
+    /// The body's world pose at zero joint values (the MJCF body frame).
+    pub origin: Pose,
+}
+
+/// The scene in rapier at its load pose; every restore starts from a copy of it.
+#[derive(Clone)]
+pub(super) struct World {
+    pub bodies: RigidBodySet,
+    pub colliders: ColliderSet,
+    pub gravity: Vector,
+    pub robot: MovingBody,
+    pub objects: Vec<MovingBody>,
+    pub roles: HashMap<ColliderHandle, Role>,
+    /// `'name'` of each static obstacle collider (or `an unnamed geom of body 'b'`).
+    pub obstacle_labels: Vec<String>,
+    /// Colliders of the robot, the objects and the obstacles, in that order of interest.
+    pub robot_colliders: Vec<ColliderHandle>,
+    pub object_colliders: Vec<Vec<ColliderHandle>>,
+    pub obstacle_colliders: Vec<ColliderHandle>,
+}
+
+fn load_error(scene: &Scene, element: impl Into<String>, message: impl Into<String>) -> EngineError {
+    EngineError::RapierLoad { path: scene.path.clone(), element: element.into(), message: message.into() }
+}
+
+impl World {
+    /// Loads `scene`'s file with `rapier3d-mjcf` (plane geoms included: they are the floor).
+    ///
+    /// # Errors
+    /// [`EngineError::RapierLoad`] when the loader refuses the file, or drops a colliding geom
+    /// it cannot represent (a mesh, say), or the scene has bodies the bridge does not map
+    /// (child bodies of the robot or of an object).
+    pub fn load(scene: &Scene) -> Result<World, EngineError> {
+        let options = MjcfLoaderOptions { skip_plane_geoms: false, ..Default::default() };
+        let xml = super::include::expand(&scene.path)?;
+        let folder = scene.path.parent().unwrap_or(std::path::Path::new("."));
+        let (robot, _model) = MjcfRobot::from_str(&xml, options, folder)
+            .map_err(|e| load_error(scene, "the file", format!("{:#}", e).replace('\n', " ")))?;
+        let mut bodies = RigidBodySet::new();
+        let mut colliders = ColliderSet::new();
+        let mut roles = HashMap::new();
+        let mut obstacle_labels = Vec::new();
+        let mut robot_part: Option<MovingBody> = None;
+        let mut objects: Vec<Option<MovingBody>> = vec![None; scene.objects.len()];
+        let mut robot_colliders = Vec::new();
+        let mut object_colliders = vec![Vec::new(); scene.objects.len()];
+        let mut obstacle_colliders = Vec::new();
+        let geom_names: HashMap<(usize, usize), &String> = robot.geom_name_to_collider.iter().map(|(name, &at)| (at, name)).collect();
+        // Which MJCF bodies are the robot's and the objects' subtrees (their child bodies would
+        // need the welds the bridge does not build).
+        let names: Vec<Option<String>> = robot.bodies.iter().map(|b| b.name.clone()).collect();
+        for (index, body) in robot.bodies.into_iter().enumerate() {
+            let label = names[index].clone().unwrap_or_else(|| format!("#{index}"));
+            if body.is_intermediate {
+                if !body.colliders.is_empty() {
+                    return Err(load_error(scene, format!("body '{label}'"), "geoms on a joint's intermediate body"));
+                }
+                continue;
+            }
+            let object = names[index].as_deref().and_then(|n| scene.object_index(n));
+            let is_robot = names[index].as_deref() == Some("robot");
+            let mut rb = body.body;
+            // Sleeping would freeze bodies by a rule of rapier's own; rest is nudge's rule.
+            rb.activation_mut().normalized_linear_threshold = -1.0;
+            rb.activation_mut().angular_threshold = -1.0;
+            let role_of_body = if is_robot {
+                rb.set_body_type(RigidBodyType::Dynamic, false);
+                rb.set_enabled_translations(true, true, false, false);
+                rb.set_enabled_rotations(false, false, true, false);
+                Role::Robot
+            } else if let Some(i) = object {
+                rb.set_body_type(RigidBodyType::Dynamic, false);
+                if scene.objects[i].joints == ObjectJoints::Planar {
+                    rb.set_enabled_rotations(false, false, true, false);
+                }
+                Role::Object(i)
+            } else {
+                rb.set_body_type(RigidBodyType::Fixed, false);
+                Role::Floor
+            };
+            let origin = *rb.position();
+            let handle = bodies.insert(rb);
+            for (k, mut c) in body.colliders.into_iter().enumerate() {
+                c.set_friction_combine_rule(CoefficientCombineRule::Max);
+                c.set_restitution(0.0);
+                c.set_restitution_combine_rule(CoefficientCombineRule::Min);
+                let is_plane = c.shape().as_halfspace().is_some();
+                let h = colliders.insert_with_parent(c, handle, &mut bodies);
+                let role = match role_of_body {
+                    Role::Floor if is_plane => Role::Floor,
+                    Role::Floor => {
+                        obstacle_labels.push(match geom_names.get(&(index, k)) {
+                            Some(name) => format!("'{name}'"),
+                            None => format!("an unnamed geom of body '{label}'"),
+                        });
+                        obstacle_colliders.push(h);
+                        Role::Obstacle(obstacle_labels.len() - 1)
+                    }
+                    Role::Robot => {
+                        robot_colliders.push(h);
+                        Role::Robot
+                    }
+                    Role::Object(i) => {
+                        object_colliders[i].push(h);
+                        Role::Object(i)
+                    }
+                    Role::Obstacle(_) => unreachable!("bodies are never obstacles, their geoms are"),
+                };
+                roles.insert(h, role);
+            }
+            match role_of_body {
+                Role::Robot => robot_part = Some(MovingBody { handle, origin }),
+                Role::Object(i) => objects[i] = Some(MovingBody { handle, origin }),
+                _ => {}
+            }
+        }
+        let robot_part = robot_part.ok_or_else(|| load_error(scene, "body 'robot'", "the loader made no body of it"))?;
+        let mut moving = Vec::with_capacity(objects.len());
+        for (i, o) in objects.into_iter().enumerate() {
+            moving.push(o.ok_or_else(|| load_error(scene, format!("body '{}'", scene.objects[i].name), "the loader made no body of it"))?);
+        }
+        // The loader drops geoms it cannot represent (meshes without a mesh loader, heightfields)
+        // without a word: count them against what MuJoCo compiled.
+        if robot_colliders.len() != scene.robot.geoms.len() {
+            return Err(load_error(scene, "body 'robot'", format!("rapier built {} of its {} colliding geoms (meshes and other geoms rapier3d-mjcf cannot load, or geoms of child bodies, are not supported)", robot_colliders.len(), scene.robot.geoms.len())));
+        }
+        for (o, got) in scene.objects.iter().zip(&object_colliders) {
+            if got.len() != o.geoms.len() {
+                return Err(load_error(scene, format!("body '{}'", o.name), format!("rapier built {} of its {} colliding geoms (meshes and other geoms rapier3d-mjcf cannot load, or geoms of child bodies, are not supported)", got.len(), o.geoms.len())));
+            }
+        }
+        if obstacle_colliders.len() != scene.obstacles.len() {
+            return Err(load_error(scene, "the static obstacles", format!("rapier built {} of {} (a mesh or another geom rapier3d-mjcf cannot load)", obstacle_colliders.len(), scene.obstacles.len())));
+        }
+        Ok(World {
+            bodies,
+            colliders,
+            gravity: robot.gravity,
+            robot: robot_part,
+            objects: moving,
+            roles,
+            obstacle_labels,
+            robot_colliders,
+            object_colliders,
+            obstacle_colliders,
+        })
+    }
+}
