@@ -5,6 +5,7 @@
 //! [`plan`] reads, writes and replays plan files.
 
 pub mod bench;
+pub mod crosscheck;
 pub mod datagen;
 pub mod error;
 pub mod files;

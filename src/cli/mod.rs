@@ -3,6 +3,7 @@
 mod bench;
 mod bench_guidance;
 mod bench_physics;
+mod crosscheck;
 mod datagen;
 mod eval_guidance;
 mod inspect;
@@ -57,6 +58,9 @@ pub enum Command {
     Robot(robot::RobotArgs),
     /// Re-simulate a plan and check that it reproduces (to 1e-9) and reaches every goal.
     Replay(replay::ReplayArgs),
+    /// Replay a plan open loop in another engine (or under other physics) and report, action
+    /// by action, how far every rest pose, rest time and validity diverge.
+    Crosscheck(crosscheck::CrosscheckArgs),
 }
 
 pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
@@ -73,5 +77,6 @@ pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
         Command::Render(a) => render::run(a),
         Command::Shortcut(a) => shortcut::run(a),
         Command::Robot(a) => robot::run(a),
+        Command::Crosscheck(a) => crosscheck::run(a),
     }
 }
