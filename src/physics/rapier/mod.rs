@@ -227,7 +227,7 @@ impl RapierPropagator {
             &mut l.multibody_joints,
             &mut l.soft_bodies,
             &mut l.ccd,
-            &(),
+            &self.world.friction,
             &(),
         );
         self.counters.mj_steps += 1;

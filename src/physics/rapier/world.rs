@@ -8,8 +8,9 @@
 //!   hinge z a dynamic body that may turn only about z;
 //! - every other body is fixed (the world's geoms, the floor, static obstacles).
 //!
-//! Every collider combines friction by the larger of the two coefficients (MuJoCo's rule when
-//! no geom has a higher priority) and has no restitution (MuJoCo has none).
+//! Friction follows MuJoCo's rule, applied per contact pair by [`PriorityFriction`]: the
+//! sliding friction of the geom with the higher `priority`, or the larger of the two when the
+//! priorities are equal. Colliders have no restitution (MuJoCo has none).
 
 use super::super::EngineError;
 use crate::scene::{ObjectJoints, Scene};
@@ -50,6 +51,34 @@ pub(super) struct World {
     pub robot_colliders: Vec<ColliderHandle>,
     pub object_colliders: Vec<Vec<ColliderHandle>>,
     pub obstacle_colliders: Vec<ColliderHandle>,
+    pub friction: PriorityFriction,
+}
+
+/// MuJoCo's friction choice for a contact pair (geom `priority`, then the maximum), as a
+/// rapier contact-modification hook.
+#[derive(Clone, Debug, Default)]
+pub(super) struct PriorityFriction {
+    /// Each collider's MJCF `priority` and sliding friction.
+    geoms: HashMap<ColliderHandle, (i32, Real)>,
+}
+
+impl PriorityFriction {
+    fn pair(&self, a: ColliderHandle, b: ColliderHandle) -> Option<Real> {
+        let (&(pa, fa), &(pb, fb)) = (self.geoms.get(&a)?, self.geoms.get(&b)?);
+        Some(match pa.cmp(&pb) {
+            std::cmp::Ordering::Greater => fa,
+            std::cmp::Ordering::Less => fb,
+            std::cmp::Ordering::Equal => fa.max(fb),
+        })
+    }
+}
+
+impl PhysicsHooks for PriorityFriction {
+    fn modify_solver_contacts(&self, ctx: &mut ContactModificationContext) {
+        if let (Some(f), Some(rigid)) = (self.pair(ctx.collider1, ctx.collider2), ctx.rigid_mut()) {
+            *rigid.friction = f;
+        }
+    }
 }
 
 fn load_error(scene: &Scene, element: impl Into<String>, message: impl Into<String>) -> EngineError {
@@ -67,7 +96,7 @@ impl World {
         let options = MjcfLoaderOptions { skip_plane_geoms: false, ..Default::default() };
         let xml = super::include::expand(&scene.path)?;
         let folder = scene.path.parent().unwrap_or(std::path::Path::new("."));
-        let (robot, _model) = MjcfRobot::from_str(&xml, options, folder)
+        let (robot, model) = MjcfRobot::from_str(&xml, options, folder)
             .map_err(|e| load_error(scene, "the file", format!("{:#}", e).replace('\n', " ")))?;
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
@@ -78,6 +107,14 @@ impl World {
         let mut robot_colliders = Vec::new();
         let mut object_colliders = vec![Vec::new(); scene.objects.len()];
         let mut obstacle_colliders = Vec::new();
+        let mut friction = PriorityFriction::default();
+        // rapier3d-mjcf honours these through hooks of its own, which the friction rule replaces.
+        if !robot.contact_pairs.is_empty() {
+            return Err(load_error(scene, "<contact><pair>", "explicit contact pairs are not supported by the rapier bridge"));
+        }
+        if !robot.contact_excludes.is_empty() {
+            return Err(load_error(scene, "<contact><exclude>", "contact excludes are not supported by the rapier bridge"));
+        }
         let geom_names: HashMap<(usize, usize), &String> = robot.geom_name_to_collider.iter().map(|(name, &at)| (at, name)).collect();
         // Which MJCF bodies are the robot's and the objects' subtrees (their child bodies would
         // need the welds the bridge does not build).
@@ -113,12 +150,17 @@ impl World {
             };
             let origin = *rb.position();
             let handle = bodies.insert(rb);
+            // The loader makes one collider per colliding geom of the body, in the body's order.
+            let colliding: Vec<&rapier3d_mjcf::mjcf_rs::body::Geom> = model.bodies[body.mjcf_body_id].body.geoms.iter().filter(|g| g.contype != 0 || g.conaffinity != 0).collect();
             for (k, mut c) in body.colliders.into_iter().enumerate() {
                 c.set_friction_combine_rule(CoefficientCombineRule::Max);
                 c.set_restitution(0.0);
                 c.set_restitution_combine_rule(CoefficientCombineRule::Min);
                 let is_plane = c.shape().as_halfspace().is_some();
                 let h = colliders.insert_with_parent(c, handle, &mut bodies);
+                if let Some(g) = colliding.get(k) {
+                    friction.geoms.insert(h, (g.priority, g.friction[0] as Real));
+                }
                 let role = match role_of_body {
                     Role::Floor if is_plane => Role::Floor,
                     Role::Floor => {
@@ -176,6 +218,7 @@ impl World {
             robot_colliders,
             object_colliders,
             obstacle_colliders,
+            friction,
         })
     }
 }
