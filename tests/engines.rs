@@ -1,0 +1,140 @@
+//! The second engine: the same push in MuJoCo and rapier within the documented tolerance,
+//! rapier's restores bit exact, rapier plans replaying exactly in rapier, `nudge crosscheck`,
+//! and the one-line refusals (unknown engine, a plan's engine, what rapier cannot load).
+
+mod common;
+
+use common::{repo, Out, TempDir};
+use nudge::physics::{open_engine, Action, EngineKind, PhysicsOverrides, PropagationSettings};
+use serde_json::Value;
+use std::path::Path;
+use std::process::Command;
+
+fn nudge(dir: &Path, args: &[&str]) -> Out {
+    Out::from_output(Command::new(env!("CARGO_BIN_EXE_nudge")).args(args).current_dir(dir).output().expect("run nudge"), &args)
+}
+
+fn assert_bad_input(out: &Out, needles: &[&str], what: &str) {
+    assert_eq!(out.code, 2, "{what}: expected exit 2: {out:?}");
+    let lines: Vec<&str> = out.stderr.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{what}: expected one line on stderr: {out:?}");
+    for n in needles {
+        assert!(lines[0].contains(n), "{what}: stderr should mention {n:?}: {out:?}");
+    }
+}
+
+fn read_json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// The box of push_one after a transit to it and then `push` (vx, vy, vyaw, seconds), in an
+/// engine: (x, y, yaw).
+fn box_after(engine: EngineKind, push: [f64; 4]) -> [f64; 3] {
+    let loaded = nudge::open_scene(&repo().join("scenes/push_one.xml"), &PhysicsOverrides::default()).unwrap();
+    let scene = loaded.scene.clone();
+    let mut sim = open_engine(engine, &loaded, &PhysicsOverrides::default(), PropagationSettings::default()).unwrap();
+    let start = sim.start_state(&scene, &scene.start_qpos);
+    let approach = sim.propagate(&start, &Action::from_duration([0.3, 0.0, 0.0], 1.0, scene.timestep)).outcome.unwrap();
+    let end = sim.propagate(&approach, &Action::from_duration([push[0], push[1], push[2]], push[3], scene.timestep)).outcome.unwrap();
+    let b = end.objects[0];
+    [b.x, b.y, b.yaw]
+}
+
+/// README "Engines": pushes without turning end within 1.5 cm and 0.03 rad of each other in the
+/// two engines (measured: 1.0 mm and 0.6 mm in position, 0.000 and 0.017 rad); a push that
+/// turns the robot differs more (2.2 cm, 0.16 rad), because rapier's robot turns about its
+/// centre of mass and MuJoCo's hinge about the body origin.
+#[test]
+fn a_box_pushed_by_the_same_action_ends_within_the_documented_tolerance_in_both_engines() {
+    for push in [[0.3, 0.0, 0.0, 1.5], [0.2, 0.05, 0.0, 0.5], [0.4, -0.1, 0.0, 0.5]] {
+        let (m, r) = (box_after(EngineKind::Mujoco, push), box_after(EngineKind::Rapier, push));
+        let moved = ((m[0] - 0.4).powi(2) + m[1].powi(2)).sqrt();
+        assert!(moved > 0.04, "{push:?}: the push must move the box ({m:?})");
+        let position = ((m[0] - r[0]).powi(2) + (m[1] - r[1]).powi(2)).sqrt();
+        let yaw = nudge::geometry::wrap_angle(m[2] - r[2]).abs();
+        assert!(position < 0.015 && yaw < 0.03, "{push:?}: MuJoCo {m:?}, rapier {r:?}: {position:.4} m, {yaw:.4} rad");
+    }
+}
+
+#[test]
+fn rapier_restores_are_bit_exact_and_leave_nothing_behind() {
+    let loaded = nudge::open_scene(&repo().join("scenes/push_one.xml"), &PhysicsOverrides::default()).unwrap();
+    let scene = loaded.scene.clone();
+    let mut sim = open_engine(EngineKind::Rapier, &loaded, &PhysicsOverrides::default(), PropagationSettings::default()).unwrap();
+    let start = sim.start_state(&scene, &scene.start_qpos);
+    let push = Action::from_duration([0.35, 0.05, 0.3], 1.6, scene.timestep);
+    let first = sim.propagate(&start, &push);
+    // Something else in between: the next propagation from `start` must not see it.
+    let _ = sim.propagate(&start, &Action::from_duration([-0.2, 0.3, -1.0], 0.8, scene.timestep));
+    let again = sim.propagate(&start, &push);
+    let mut fresh = open_engine(EngineKind::Rapier, &loaded, &PhysicsOverrides::default(), PropagationSettings::default()).unwrap();
+    let fresh_start = fresh.start_state(&scene, &scene.start_qpos);
+    let third = fresh.propagate(&fresh_start, &push);
+    assert_eq!(start, fresh_start);
+    let (a, b, c) = (first.outcome.unwrap(), again.outcome.unwrap(), third.outcome.unwrap());
+    assert_eq!((first.settle_steps, &a), (again.settle_steps, &b));
+    assert_eq!((first.settle_steps, &a), (third.settle_steps, &c));
+    assert!(a.objects.iter().zip(&start.objects).any(|(p, q)| p.position_distance(q) > 0.01), "the push moves an object");
+}
+
+#[test]
+fn a_rapier_plan_names_its_engine_and_replays_exactly_in_rapier_only() {
+    let t = TempDir::with_scenes("rapier-plan");
+    let out = nudge(&t, &["plan", "scenes/push_one.xml", "--engine", "rapier", "--seed", "2", "--threads", "1", "--out", "p.json", "-q"]);
+    assert_eq!(out.code, 0, "{out:?}");
+    let plan = read_json(&t.join("p.json"));
+    assert_eq!(plan["engine"], "rapier");
+    assert_eq!(plan["engine_version"], nudge::physics::RAPIER_VERSION);
+    assert!(!plan["actions"].as_array().unwrap().is_empty());
+    let replay = nudge(&t, &["replay", "p.json", "--json"]);
+    assert_eq!(replay.code, 0, "{replay:?}");
+    let report: Value = serde_json::from_str(&replay.stdout).unwrap();
+    assert_eq!(report["max_qpos_deviation"].as_f64(), Some(0.0), "{report}");
+    assert_eq!(report["solved"], true);
+    // Also on two threads: the same plan as one thread with iteration streams.
+    let two = nudge(&t, &["plan", "scenes/push_one.xml", "--engine", "rapier", "--seed", "2", "--threads", "2", "--out", "p2.json", "-q"]);
+    assert_eq!(two.code, 0, "{two:?}");
+    assert_eq!(nudge(&t, &["replay", "p2.json"]).code, 0);
+    // Replaying it as a MuJoCo plan is refused, not silently diverging.
+    assert_bad_input(&nudge(&t, &["replay", "p.json", "--engine", "mujoco"]), &["p.json", "'rapier'", "'mujoco'"], "replay --engine mujoco of a rapier plan");
+    // Its picture and animation re-simulate it in rapier.
+    assert_eq!(nudge(&t, &["render", "p.json", "--out", "p.gif", "--width", "320", "--frame-every", "100"]).code, 0);
+}
+
+#[test]
+fn crosscheck_reports_per_action_divergence_and_whether_the_plan_still_solves() {
+    let t = TempDir::with_scenes("crosscheck");
+    let sim = nudge(&t, &["simulate", "scenes/push_one.xml", "--action", "0.3,0,0,1.0", "--action", "0.3,0,0,1.2", "--out", "m.json"]);
+    assert!(sim.code == 0 || sim.code == 1, "{sim:?}");
+    let same = nudge(&t, &["crosscheck", "m.json", "--against", "mujoco", "--json"]);
+    assert_eq!(same.code, 0, "{same:?}");
+    let r: Value = serde_json::from_str(&same.stdout).unwrap();
+    for a in r["actions"].as_array().unwrap() {
+        assert_eq!(a["valid"], true);
+        assert_eq!(a["objects"][0]["position_m"].as_f64(), Some(0.0), "the same engine and physics reproduce the plan: {a}");
+    }
+    let other = nudge(&t, &["crosscheck", "m.json", "--against", "rapier", "--json", "--threshold", "0.0001"]);
+    assert_eq!(other.code, 0, "{other:?}");
+    let r: Value = serde_json::from_str(&other.stdout).unwrap();
+    assert_eq!(r["plan_engine"], "mujoco");
+    assert_eq!(r["against"], "rapier");
+    assert_eq!(r["actions"].as_array().unwrap().len(), 2);
+    let pushed = r["actions"][1]["objects"][0]["position_m"].as_f64().unwrap();
+    assert!(pushed > 0.0001 && pushed < 0.015, "the push diverges, a little: {pushed}");
+    assert_eq!(r["first_target_divergence"].as_u64(), Some(1));
+    assert!(r["actions"][1]["rest_time_other_s"].as_f64().is_some());
+    let elliptic = nudge(&t, &["crosscheck", "m.json", "--against", "mujoco", "--cone", "elliptic"]);
+    assert_eq!(elliptic.code, 0, "{elliptic:?}");
+    assert!(elliptic.stdout.contains("--cone elliptic") && elliptic.stdout.contains("every target in its goal"), "{elliptic:?}");
+}
+
+#[test]
+fn bad_engine_input_exits_2_with_one_line() {
+    let t = TempDir::with_scenes("engine-errors");
+    assert_bad_input(&nudge(&t, &["plan", "scenes/push_one.xml", "--engine", "bullet", "--out", "p.json"]), &["--engine bullet", "unknown engine", "mujoco or rapier"], "unknown engine");
+    assert_bad_input(&nudge(&t, &["crosscheck", "x.json", "--against", "ode"]), &["--against ode", "unknown engine"], "unknown --against");
+    // A robot rapier3d-mjcf cannot build (the spatula's blade is a mesh): named, not dropped.
+    assert_bad_input(&nudge(&t, &["simulate", "scenes/push_urdf.xml", "--engine", "rapier", "--action", "0.1,0,0,0.1", "--out", "s.json"]), &["push_urdf.xml", "rapier cannot load body 'robot'"], "mesh robot in rapier");
+    assert!(!t.join("s.json").exists());
+    assert_bad_input(&nudge(&t, &["plan", "scenes/push_one.xml", "--engine", "rapier", "--cone", "elliptic", "--out", "p.json"]), &["--cone elliptic", "rapier has no counterpart"], "MuJoCo override in rapier");
+}
