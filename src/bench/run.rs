@@ -200,6 +200,8 @@ mod tests {
             trials,
             params: vec![PlannerParams { iterations, time_limit_s: 0.0, step_limit, ..PlannerParams::default() }],
             settings: PropagationSettings::default(),
+            engine: EngineKind::Mujoco,
+            overrides: PhysicsOverrides::default(),
             physics: String::new(),
             base_seed: 1,
             threads,

@@ -3,6 +3,8 @@
 //! anytime improvement.
 
 mod context;
+#[cfg(test)]
+mod fake_tests;
 mod hybrid_rrt;
 mod parallel;
 pub mod params;

@@ -35,6 +35,8 @@ fn plan_of(loaded: &LoadedScene, scene_file: &str, actions: &[([f64; 3], f64)]) 
         scene: scene_file.into(),
         scene_sha256: plan::sha256_file(Path::new(scene_file)).unwrap(),
         mujoco_version: plan::mujoco_version(),
+        engine: Default::default(),
+        engine_version: None,
         physics_overrides: Default::default(),
         timestep: sim.timestep(),
         algorithm: "hand-given".into(),

@@ -381,7 +381,7 @@ mod tests {
 mod properties {
     use super::*;
     use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
-    use crate::physics::{MujocoPropagator, Propagator};
+    use crate::physics::MujocoPropagator;
     use crate::planner::{Guidance, PlannerParams, Silent};
     use rand::{Rng, SeedableRng};
     use std::sync::atomic::AtomicBool;
