@@ -150,9 +150,7 @@ fn the_claw_is_the_authors_rigid_fingers_robot() {
     let fx = fixture();
     let want = &fx["robots"]["rigid_fingers_robot"];
     let loaded = nudge::scene::load(&common::repo().join("scenes/paper/slalom.xml")).unwrap();
-    let model = loaded.model.ffi();
-    // SAFETY: body_subtreemass has nbody entries.
-    let mass = unsafe { *model.body_subtreemass.add(loaded.scene.robot.body) };
+    let mass = loaded.scene.robot.mass;
     close("claw mass", mass, f(&want["mass"]), 1e-9);
     // 0.32 m wide and 0.23 m deep: the authors' polygons' extent, about the centroid.
     let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);

@@ -30,6 +30,7 @@ fn toy_scene() -> Arc<Scene> {
         push_face: 0.12,
         signature: String::new(),
         drive: RobotDrive::default(),
+        mass: 1.0,
     };
     let object = Object {
         name: "box".into(),

@@ -55,6 +55,9 @@ pub struct Robot {
     /// How the velocity actuators drive the joints, for engines that emulate them.
     #[serde(skip)]
     pub drive: RobotDrive,
+    /// Mass of the robot's subtree, kg.
+    #[serde(skip)]
+    pub mass: f64,
 }
 
 /// The robot's velocity actuators and joint damping, per joint (x, y, yaw): the generalized
@@ -557,6 +560,7 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
         push_face,
         signature,
         drive,
+        mass: v.body_subtreemass(robot_body)[0],
     };
     let shapes = footprint::SceneShapes::new(&v, &robot, &objects, &obstacles);
     Ok(Scene {
