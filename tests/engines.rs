@@ -138,3 +138,23 @@ fn bad_engine_input_exits_2_with_one_line() {
     assert!(!t.join("s.json").exists());
     assert_bad_input(&nudge(&t, &["plan", "scenes/push_one.xml", "--engine", "rapier", "--cone", "elliptic", "--out", "p.json"]), &["--cone elliptic", "rapier has no counterpart"], "MuJoCo override in rapier");
 }
+
+#[test]
+fn bench_records_name_a_non_default_engine_and_resume_keeps_engines_apart() {
+    let t = TempDir::with_scenes("engine-bench");
+    let run = |engine: &str, resume: bool| {
+        let mut args = vec!["bench", "run", "--scenes", "scenes/push_one.xml", "--configs", "slice-rrt:simple", "--trials", "1", "--iterations", "200", "--records", "r.jsonl", "--threads", "1", "-q", "--engine", engine];
+        if resume {
+            args.push("--resume");
+        }
+        nudge(&t, &args)
+    };
+    let out = run("rapier", false);
+    assert_eq!(out.code, 0, "{out:?}");
+    let text = std::fs::read_to_string(t.join("r.jsonl")).unwrap();
+    let record: Value = serde_json::from_str(text.lines().next().unwrap()).unwrap();
+    assert_eq!(record["physics"], "--engine rapier", "{record}");
+    let mixed = run("mujoco", true);
+    assert_eq!(mixed.code, 2, "a MuJoCo run may not resume a rapier study: {mixed:?}");
+    assert!(mixed.stderr.contains("--engine rapier"), "{mixed:?}");
+}
