@@ -21,6 +21,7 @@ macro_rules! out {
 mod bench;
 mod bench_guidance;
 mod bench_physics;
+mod crosscheck;
 mod datagen;
 mod eval_guidance;
 mod inspect;
@@ -34,7 +35,7 @@ mod shortcut;
 mod simulate;
 
 use clap::{Parser, Subcommand};
-pub use physics_args::PhysicsArgs;
+pub use physics_args::{EngineArg, PhysicsArgs};
 
 /// What a command that ran to the end found.
 pub enum Outcome {
@@ -89,6 +90,9 @@ pub enum Command {
     Robot(robot::RobotArgs),
     /// Re-simulate a plan and check that it reproduces (to 1e-9) and reaches every goal.
     Replay(replay::ReplayArgs),
+    /// Replay a plan open loop in another engine (or under other physics) and report, action
+    /// by action, how far every rest pose, rest time and validity diverge.
+    Crosscheck(crosscheck::CrosscheckArgs),
     /// Print this command reference as Markdown (docs/commands.md is its output).
     #[command(hide = true)]
     MarkdownHelp,
@@ -123,5 +127,6 @@ pub fn run(cli: Cli) -> Result<Outcome, nudge::Error> {
             out!("{}", markdown_help());
             Ok(Outcome::Success)
         }
+        Command::Crosscheck(a) => crosscheck::run(a),
     }
 }

@@ -1,6 +1,6 @@
-use super::{Outcome, PhysicsArgs};
+use super::{EngineArg, Outcome, PhysicsArgs};
 use clap::Args;
-use nudge::physics::{Action, MujocoPropagator, Propagator};
+use nudge::physics::{open_engine, Action};
 use nudge::plan::{self, ActionKind, Plan, PlanAction};
 use std::path::PathBuf;
 
@@ -15,6 +15,8 @@ pub struct SimulateArgs {
     /// Where to write the plan (nudge-plan/1 JSON).
     #[arg(long)]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub engine: EngineArg,
     #[command(flatten)]
     pub physics: PhysicsArgs,
 }
@@ -47,6 +49,7 @@ fn parse_action(text: &str, limits: &[[f64; 2]; 3]) -> Result<([f64; 3], f64), n
 pub fn run(args: SimulateArgs) -> Result<Outcome, nudge::Error> {
     nudge::files::check_output(&args.out, &[(&args.scene, "scene")])?;
     nudge::files::check_extension(&args.out, "plan", "JSON", &["json"])?;
+    let engine = args.engine.kind()?;
     let overrides = args.physics.overrides()?;
     let settings = args.physics.settings()?;
     let loaded = nudge::open_scene(&args.scene, &overrides)?;
@@ -55,13 +58,13 @@ pub fn run(args: SimulateArgs) -> Result<Outcome, nudge::Error> {
     // Hashed before the simulation, so that an unreadable include fails before any work.
     let provenance = Plan::for_scene(&args.scene, &args.out, overrides.clone(), loaded.scene.timestep, scene.start_qpos.clone())?;
 
-    let mut sim = MujocoPropagator::new(&loaded, settings);
-    let mut state = sim.start_state(&scene.start_qpos);
+    let mut sim = open_engine(engine, &loaded, &overrides, settings)?;
+    let mut state = sim.start_state(&scene, &scene.start_qpos);
     let names: Vec<String> = scene.objects.iter().map(|o| o.name.clone()).collect();
     let mut actions = Vec::new();
     let mut failure = None;
     for (i, (ctrl, duration)) in parsed.iter().enumerate() {
-        let action = Action::from_duration(*ctrl, *duration, sim.timestep());
+        let action = Action::from_duration(*ctrl, *duration, scene.timestep);
         let p = sim.propagate(&state, &action);
         match p.outcome {
             Ok(end) => {
@@ -86,12 +89,11 @@ pub fn run(args: SimulateArgs) -> Result<Outcome, nudge::Error> {
         guidance: "none".into(),
         solved,
         stats: serde_json::json!({
-            "propagations": sim.counters.propagations,
-            "mj_steps": sim.counters.mj_steps,
+            "propagations": sim.counters().propagations,
+            "mj_steps": sim.counters().mj_steps,
         }),
         actions,
-        timestep: sim.timestep(),
-        ..provenance
+        ..provenance.with_engine(engine)
     };
     plan.write(&args.out)?;
     eprintln!("wrote {} ({} actions, {})", args.out.display(), plan.actions.len(), if solved { "every target in its goal" } else { "not every target in its goal" });

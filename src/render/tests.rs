@@ -35,6 +35,8 @@ fn plan_of(loaded: &LoadedScene, scene_file: &str, actions: &[([f64; 3], f64)]) 
         scene: scene_file.into(),
         scene_sha256: plan::sha256_file(Path::new(scene_file)).unwrap(),
         mujoco_version: plan::mujoco_version(),
+        engine: Default::default(),
+        engine_version: None,
         physics_overrides: Default::default(),
         timestep: sim.timestep(),
         algorithm: "hand-given".into(),
@@ -299,7 +301,7 @@ fn shapes_scene() -> LoadedScene {
 fn every_obstacle_shape_is_drawn_by_its_true_footprint() {
     use footprint::Footprint;
     let loaded = shapes_scene();
-    let shapes = footprint::SceneShapes::new(&loaded);
+    let shapes = loaded.scene.shapes.clone();
     let by_name = |n: &str| {
         let i = loaded.scene.obstacles.iter().position(|o| o.name == n).unwrap();
         shapes.obstacles[i].clone()

@@ -3,6 +3,7 @@
 
 mod error;
 mod includes;
+pub mod footprint;
 pub mod mjcf;
 mod region;
 
@@ -53,6 +54,24 @@ pub struct Robot {
     /// sha256 of the robot's compiled geometry, masses and actuators: learned models record
     /// the signature of the robot they were trained for, and are used only for that robot.
     pub signature: String,
+    /// How the velocity actuators drive the joints, for engines that emulate them.
+    #[serde(skip)]
+    pub drive: RobotDrive,
+    /// Mass of the robot's subtree, kg.
+    #[serde(skip)]
+    pub mass: f64,
+}
+
+/// The robot's velocity actuators and joint damping, per joint (x, y, yaw): the generalized
+/// force is `clamp(gain * (ctrl - qvel), force_range) - damping * qvel`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RobotDrive {
+    /// The actuators' `kv`.
+    pub gain: [f64; 3],
+    /// The actuators' `forcerange` (infinite when not force-limited).
+    pub force_range: [[f64; 2]; 3],
+    /// The joints' `damping`.
+    pub damping: [f64; 3],
 }
 
 /// How a movable object is jointed.
@@ -172,6 +191,10 @@ pub struct Scene {
     pub robot: Robot,
     pub objects: Vec<Object>,
     pub obstacles: Vec<Obstacle>,
+    /// Top-down footprints of the robot's, objects' and obstacles' collision geoms (for
+    /// pictures; not part of `inspect --json`).
+    #[serde(skip)]
+    pub shapes: footprint::SceneShapes,
     /// Things the scene says that it probably does not mean (one line each; `inspect` and
     /// `plan` print them): a static obstacle the robot cannot collide with but objects can.
     pub warnings: Vec<String>,
@@ -224,10 +247,11 @@ impl Scene {
     }
 }
 
-/// A compiled scene: the MuJoCo model (shared read-only) and what was read from it.
+/// A compiled scene: what was read from it, and the compiled MuJoCo model (shared read-only),
+/// which only the scene reader and the MuJoCo bridge look at.
 #[derive(Clone)]
 pub struct LoadedScene {
-    pub model: Arc<MjModel>,
+    pub(crate) model: Arc<MjModel>,
     pub scene: Arc<Scene>,
 }
 
@@ -298,6 +322,7 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
     }
     let mut actuators = [0usize; 3];
     let mut limits = [[0.0; 2]; 3];
+    let mut drive = RobotDrive::default();
     for (k, act_name) in ["robot_vx", "robot_vy", "robot_vyaw"].iter().enumerate() {
         let a = (0..v.nu())
             .find(|&a| v.actuator_name(a) == *act_name)
@@ -320,6 +345,9 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
         }
         actuators[k] = a;
         limits[k] = [r[0], r[1]];
+        drive.gain[k] = kv;
+        drive.force_range[k] = if v.actuator_forcelimited(a)[0] { [v.actuator_forcerange(a)[0], v.actuator_forcerange(a)[1]] } else { [f64::NEG_INFINITY, f64::INFINITY] };
+        drive.damping[k] = v.dof_damping(robot_dof[k])[0];
     }
     // A plan's `ctrl` is the model's whole control vector: replaying clients set it as is.
     if v.nu() != 3 || actuators != [0, 1, 2] {
@@ -521,23 +549,28 @@ pub fn read_scene(path: &Path, model: &MjModel) -> Result<Scene, SceneError> {
         return Err(err("option".into(), &format!("timestep {timestep} s is outside [{MIN_TIMESTEP}, {MAX_TIMESTEP}] s (finer makes every action take millions of steps, coarser breaks contact)")));
     }
 
+    let robot = Robot {
+        body: robot_body,
+        qpos: robot_qpos,
+        dof: robot_dof,
+        actuators,
+        velocity_limits: limits,
+        origin: [v.body_pos(robot_body)[0], v.body_pos(robot_body)[1], v.body_pos(robot_body)[2]],
+        geoms: robot_geoms,
+        half_extents: robot_half,
+        bbox_center: robot_center,
+        push_face,
+        signature,
+        drive,
+        mass: v.body_subtreemass(robot_body)[0],
+    };
+    let shapes = footprint::SceneShapes::new(&v, &robot, &objects, &obstacles);
     Ok(Scene {
         path: path.to_path_buf(),
         model_name: path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
         timestep: v.m.opt.timestep,
-        robot: Robot {
-            body: robot_body,
-            qpos: robot_qpos,
-            dof: robot_dof,
-            actuators,
-            velocity_limits: limits,
-            origin: [v.body_pos(robot_body)[0], v.body_pos(robot_body)[1], v.body_pos(robot_body)[2]],
-            geoms: robot_geoms,
-            half_extents: robot_half,
-            bbox_center: robot_center,
-            push_face,
-            signature,
-        },
+        robot,
+        shapes,
         objects,
         obstacles,
         warnings,
