@@ -151,6 +151,38 @@ impl<'a> Figure<'a> {
         for f in &self.shapes.obstacles {
             d.plot("obstacles", footprint_shape(v, f), obstacle.clone());
         }
+        // After the obstacles: a wall that reaches past the workspace must not hide them.
+        if let Region::Rect { frame, .. } = ws {
+            if (2.0 * frame.yaw).sin().abs() < 1e-9 {
+                let (lo, hi) = ws.bounds();
+                self.draw_coordinates(d, lo, hi);
+            }
+        }
+    }
+
+    /// World coordinates of the grid lines (metres) in the margin outside the workspace: x
+    /// under its bottom edge, y left of its left edge (right-aligned), with the unit at the
+    /// bottom-left corner, so a pose read off the picture can be compared with a plan's numbers.
+    fn draw_coordinates(&self, d: &mut Drawing, lo: [f64; 2], hi: [f64; 2]) {
+        let (v, g) = (&self.layout.view, self.layout.grid);
+        let size = 0.58 * self.layout.font;
+        let style = label_style(palette::WORKSPACE_EDGE, size);
+        let gap = 0.35 * size;
+        let first = |a: f64| (a / g).floor() * g + g;
+        let mut x = first(lo[0]);
+        while x < hi[0] - 1e-9 {
+            let at = v.px([x, lo[1]]);
+            d.plot("coordinates", Shape::Text { at: [at[0], at[1] + gap + size], text: coordinate_label(x), size, anchor: Anchor::Middle, bold: false }, style.clone());
+            x += g;
+        }
+        let mut y = first(lo[1]);
+        while y < hi[1] - 1e-9 {
+            let at = v.px([lo[0], y]);
+            d.plot("coordinates", Shape::Text { at: [at[0] - gap, at[1] + 0.35 * size], text: coordinate_label(y), size, anchor: Anchor::End, bold: false }, style.clone());
+            y += g;
+        }
+        let corner = v.px([lo[0], lo[1]]);
+        d.plot("coordinates", Shape::Text { at: [corner[0] - gap, corner[1] + gap + size], text: "m".into(), size, anchor: Anchor::End, bold: false }, style);
     }
 
     /// Where a goal's label goes (its baseline centre, px) and its font size: under the goal,
@@ -303,6 +335,17 @@ impl<'a> Figure<'a> {
 }
 
 /// Labels inside the plot get a halo of the workspace colour, to stay legible over shapes.
+/// A grid coordinate in metres, without trailing zeros: `0.4`, `-1.2`, `0`.
+pub(crate) fn coordinate_label(metres: f64) -> String {
+    let text = format!("{:.3}", metres);
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    if text == "-0" || text.is_empty() {
+        "0".into()
+    } else {
+        text.to_string()
+    }
+}
+
 fn label_style(color: Color, size: f64) -> Style {
     Style::filled_outlined(color, Stroke::solid(palette::WORKSPACE_FILL.alpha(0.9), 0.22 * size))
 }

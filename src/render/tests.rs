@@ -359,3 +359,27 @@ fn a_plan_picture_names_each_object_path_marks_an_unsolved_plan_and_colours_rest
     let svg = svg::to_svg(&figure::plan_picture(&loaded, &solved, &RenderOptions::default()));
     assert!(!svg.contains("NOT SOLVED"));
 }
+
+#[test]
+fn the_frame_carries_world_coordinates_at_the_grid_lines() {
+    // push_one's workspace is x -0.5..1.5, y -0.6..0.6 (2 m x 1.2 m) with a 20 cm grid: the
+    // x labels run -0.4..1.4 under the bottom edge, the y labels -0.4..0.4 left of the left edge.
+    let loaded = load("scenes/push_one.xml");
+    let out = temp("coordinates.svg");
+    render_scene(&loaded, &out, &RenderOptions::default()).unwrap();
+    let svg = std::fs::read_to_string(&out).unwrap();
+    let labels = group(&svg, "coordinates");
+    for text in ["-0.4", "0", "0.6", "1.4", "m"] {
+        assert!(labels.contains(&format!(">{text}</text>")), "no coordinate {text} in {labels}");
+    }
+    assert!(!labels.contains(">1.5</text>") && !labels.contains(">-0.6</text>"), "a label on the workspace's edge: {labels}");
+    // x labels sit below the workspace's bottom edge, in the margin.
+    let v = layout::Layout::new(&loaded.scene.workspace, 1200, false, &[]).view;
+    let bottom = v.px([0.0, -0.6])[1];
+    let x_label = labels.split("<text ").find(|t| t.contains(">1.4</text>")).unwrap();
+    let y: f64 = x_label.split("y=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap();
+    assert!(y > bottom, "label at y {y} px is not below the edge at {bottom} px");
+    assert_eq!(figure::coordinate_label(-0.0), "0");
+    assert_eq!(figure::coordinate_label(0.6000000000000001), "0.6");
+    assert_eq!(figure::coordinate_label(-1.2), "-1.2");
+}

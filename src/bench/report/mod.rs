@@ -271,6 +271,12 @@ impl Group<'_> {
             .fold(0.0, f64::max)
     }
 
+    /// The longest time any of the group's trials was observed for: its first solution's time,
+    /// or its whole planning time when unsolved (whatever ended it). The time curve ends here.
+    pub fn observed_time(&self) -> f64 {
+        self.trials.iter().map(|r| r.first_solution_time_s.unwrap_or(r.planning_time_s)).fold(0.0, f64::max)
+    }
+
     /// Median seconds to the first solution among solved trials.
     pub fn median_time_to_solution(&self) -> Option<f64> {
         median(self.trials.iter().filter_map(|r| r.first_solution_time_s))
@@ -873,6 +879,28 @@ pub(crate) mod tests {
 
     fn set(scene: &str, configuration: &str, its: &[Option<u64>]) -> Vec<TrialRecord> {
         its.iter().enumerate().map(|(i, &it)| trial(scene, configuration, i as u32, it)).collect()
+    }
+
+    #[test]
+    fn a_time_curve_ends_where_the_groups_last_trial_ended() {
+        // rrt: two unsolved trials that ran out of iterations after 3 s, one solved at 1.2 s,
+        // under a 300 s time cap; slice-rrt ran one trial to the cap.
+        let mut records = set("s", "rrt", &[None, Some(1200), None]);
+        for r in records.iter_mut().filter(|r| !r.solved) {
+            r.planning_time_s = 3.0;
+        }
+        let mut capped = trial("s", "slice-rrt:simple", 0, None);
+        capped.planning_time_s = 300.0;
+        capped.exit_reason = ExitReason::TimeLimit;
+        records.push(capped);
+        let groups = scene_groups(&records, "s");
+        let rrt = groups.iter().find(|g| g.configuration == "rrt").unwrap();
+        assert_eq!(rrt.observed_time(), 3.0);
+        let xmax = groups.iter().map(|g| g.time_extent()).fold(0.0, f64::max);
+        assert_eq!(xmax, 600.0, "the axis still runs to the largest time cap");
+        let curve = rrt.time_curve(rrt.observed_time().min(xmax));
+        assert_eq!(curve.last().unwrap().x, 3.0);
+        assert_eq!(curve.last().unwrap().rate.successes, 1);
     }
 
     #[test]

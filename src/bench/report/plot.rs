@@ -248,7 +248,10 @@ pub fn success_drawing(records: &[TrialRecord], scene: &str, axis: Axis, opts: &
         .iter()
         .map(|g| match axis {
             Axis::Iterations => g.iteration_curve(),
-            Axis::Seconds => g.time_curve(xmax),
+            // A group's curve ends where its last trial ended: past that nothing was observed
+            // (rrt's trials end at their iteration budget after a few seconds, long before the
+            // time cap that sets the axis).
+            Axis::Seconds => g.time_curve(g.observed_time().min(xmax)),
         })
         .collect();
     for (c, &slot) in curves.iter().zip(&slots) {
