@@ -10,16 +10,9 @@
 
 use super::mjcf::ModelView;
 use crate::geometry::Pose2;
-use mujoco_rs::mujoco_c as ffi;
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
-const SPHERE: i32 = ffi::mjtGeom::mjGEOM_SPHERE as i32;
-const CAPSULE: i32 = ffi::mjtGeom::mjGEOM_CAPSULE as i32;
-const ELLIPSOID: i32 = ffi::mjtGeom::mjGEOM_ELLIPSOID as i32;
-const CYLINDER: i32 = ffi::mjtGeom::mjGEOM_CYLINDER as i32;
-const BOX: i32 = ffi::mjtGeom::mjGEOM_BOX as i32;
-const PLANE: i32 = ffi::mjtGeom::mjGEOM_PLANE as i32;
-const MESH: i32 = ffi::mjtGeom::mjGEOM_MESH as i32;
+use super::{GEOM_BOX as BOX, GEOM_CAPSULE as CAPSULE, GEOM_CYLINDER as CYLINDER, GEOM_ELLIPSOID as ELLIPSOID, GEOM_MESH as MESH, GEOM_PLANE as PLANE, GEOM_SPHERE as SPHERE};
 
 /// Points sampled on a circle when a round shape becomes part of a polygon.
 const ARC_SAMPLES: usize = 48;

@@ -22,11 +22,14 @@ use std::sync::Arc;
 const JNT_FREE: i32 = ffi::mjtJoint::mjJNT_FREE as i32;
 const JNT_SLIDE: i32 = ffi::mjtJoint::mjJNT_SLIDE as i32;
 const JNT_HINGE: i32 = ffi::mjtJoint::mjJNT_HINGE as i32;
-const GEOM_PLANE: i32 = ffi::mjtGeom::mjGEOM_PLANE as i32;
-const GEOM_SPHERE: i32 = ffi::mjtGeom::mjGEOM_SPHERE as i32;
-const GEOM_CYLINDER: i32 = ffi::mjtGeom::mjGEOM_CYLINDER as i32;
-const GEOM_BOX: i32 = ffi::mjtGeom::mjGEOM_BOX as i32;
-const GEOM_CAPSULE: i32 = ffi::mjtGeom::mjGEOM_CAPSULE as i32;
+// MuJoCo's geom types, once for the scene reader and the footprints.
+pub(crate) const GEOM_PLANE: i32 = ffi::mjtGeom::mjGEOM_PLANE as i32;
+pub(crate) const GEOM_SPHERE: i32 = ffi::mjtGeom::mjGEOM_SPHERE as i32;
+pub(crate) const GEOM_CYLINDER: i32 = ffi::mjtGeom::mjGEOM_CYLINDER as i32;
+pub(crate) const GEOM_BOX: i32 = ffi::mjtGeom::mjGEOM_BOX as i32;
+pub(crate) const GEOM_CAPSULE: i32 = ffi::mjtGeom::mjGEOM_CAPSULE as i32;
+pub(crate) const GEOM_ELLIPSOID: i32 = ffi::mjtGeom::mjGEOM_ELLIPSOID as i32;
+pub(crate) const GEOM_MESH: i32 = ffi::mjtGeom::mjGEOM_MESH as i32;
 const TRN_JOINT: i32 = ffi::mjtTrn::mjTRN_JOINT as i32;
 
 /// The robot: body `robot` with joints `robot_x`, `robot_y`, `robot_yaw` and velocity actuators.
