@@ -28,7 +28,7 @@ pub struct DatagenArgs {
     #[arg(long)]
     pub threads: Option<usize>,
     /// Samples per object (one compiled model each).
-    #[arg(long, default_value_t = 50)]
+    #[arg(long, default_value_t = nudge::datagen::DEFAULT_CHUNK)]
     pub chunk: usize,
     /// Object masses, LO,HI kg, drawn log-uniformly (default 0.05,1).
     #[arg(long, value_name = "LO,HI")]

@@ -25,7 +25,7 @@ pub mod npz;
 
 use crate::geometry::{wrap_angle, Pose2};
 use crate::guidance::simple::standard_normal;
-use crate::physics::{mujoco_engine, Action, Contact, PropagationSettings};
+use crate::physics::{mujoco_engine, Action, Contact, PropagationSettings, Propagator, RestState};
 use crate::shard::Shard;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -74,6 +74,9 @@ pub enum DatagenError {
     #[error("{path}: {message}")]
     Merge { path: PathBuf, message: String },
 }
+
+/// Samples per task (one object, one compiled model) unless `--chunk` says otherwise.
+pub const DEFAULT_CHUNK: usize = 50;
 
 pub struct DatagenSettings {
     pub robot: PathBuf,
@@ -169,12 +172,22 @@ impl WorldParts {
     /// # Errors
     /// The temporary file cannot be written, or the world does not compile.
     pub fn build_with(&self, object_geom: &str, extra: &str, tag: &str) -> Result<crate::scene::LoadedScene, DatagenError> {
+        self.with_world_file(object_geom, extra, tag, |file| Ok(crate::scene::load(file)?))
+    }
+
+    /// Writes the world of [`build_with`](Self::build_with) to a temporary scene file, runs
+    /// `open` on its path (to compile it, or to load it in more than one engine) and removes the
+    /// file again, whatever `open` returned.
+    ///
+    /// # Errors
+    /// The temporary file cannot be written, or what `open` returns.
+    pub fn with_world_file<T, E: From<DatagenError>>(&self, object_geom: &str, extra: &str, tag: &str, open: impl FnOnce(&Path) -> Result<T, E>) -> Result<T, E> {
         let xml = world_xml(&self.table, &self.robot, &self.actuators, object_geom, extra);
         let file = std::env::temp_dir().join(format!("nudge-world-{}-{tag}.xml", std::process::id()));
         std::fs::write(&file, xml).map_err(|source| DatagenError::Write { path: file.clone(), source })?;
-        let loaded = crate::scene::load(&file);
+        let opened = open(&file);
         let _ = std::fs::remove_file(&file);
-        Ok(loaded?)
+        opened
     }
 }
 
@@ -225,59 +238,124 @@ fn world_xml(table: &Path, robot: &Path, actuators: &Path, object_geom: &str, ex
     )
 }
 
+/// The two shapes datagen's objects have.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObjectClass {
+    Box,
+    Cylinder,
+}
+
+impl ObjectClass {
+    pub const ALL: [ObjectClass; 2] = [ObjectClass::Box, ObjectClass::Cylinder];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ObjectClass::Box => "box",
+            ObjectClass::Cylinder => "cylinder",
+        }
+    }
+}
+
+/// One task's object: its class and its MJCF `<geom>` (class "object").
+#[derive(Clone, Debug)]
+pub struct ObjectDraw {
+    pub class: ObjectClass,
+    pub geom: String,
+}
+
+/// The random generator of task `task` of a job of `seed` (ChaCha8 on stream `task`).
+pub fn task_rng(seed: u64, task: usize) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(task as u64);
+    rng
+}
+
+/// A task's object (module docs): mass, friction, then the shape, drawn in that order.
+pub fn draw_object(rng: &mut ChaCha8Rng, r: &Ranges) -> ObjectDraw {
+    let mass = log_uniform(rng, r.mass);
+    let friction = log_uniform(rng, r.friction);
+    if rng.gen_bool(r.box_probability) {
+        let (hx, hy) = (rng.gen_range(r.box_half_extent[0]..=r.box_half_extent[1]), rng.gen_range(r.box_half_extent[0]..=r.box_half_extent[1]));
+        ObjectDraw { class: ObjectClass::Box, geom: format!(r#"<geom class="object" type="box" size="{hx} {hy} {}" mass="{mass}" friction="{friction} 0.005 0.0001"/>"#, r.half_height) }
+    } else {
+        let rad = rng.gen_range(r.cylinder_radius[0]..=r.cylinder_radius[1]);
+        ObjectDraw { class: ObjectClass::Cylinder, geom: format!(r#"<geom class="object" type="cylinder" size="{rad} {}" mass="{mass}" friction="{friction} 0.005 0.0001"/>"#, r.half_height) }
+    }
+}
+
+/// The start configuration of an obstacle-free world: the scene's, with the object at the
+/// origin resting on the floor.
+pub fn world_start_qpos(scene: &crate::scene::Scene, r: &Ranges) -> Vec<f64> {
+    let mut qpos = scene.start_qpos.clone();
+    qpos[scene.objects[0].qpos_adr + 2] = r.half_height;
+    qpos
+}
+
+/// One sample's push: the robot's pose near the object, the state it starts from, the action.
+#[derive(Clone, Debug)]
+pub struct PushDraw {
+    pub robot: Pose2,
+    pub start: RestState,
+    pub action: Action,
+}
+
+/// One sample (module docs): a robot pose near the object that `sim` finds free of it (up to
+/// 50 tries, written into `qpos`), then the action; `None`, with nothing more drawn, when no
+/// try is free.
+pub fn draw_push(rng: &mut ChaCha8Rng, r: &Ranges, scene: &crate::scene::Scene, sim: &mut dyn Propagator, qpos: &mut [f64]) -> Option<PushDraw> {
+    let props = scene.objects[0].properties;
+    let limits = scene.robot.velocity_limits;
+    let mut robot = Pose2::default();
+    let mut start = None;
+    for _ in 0..50 {
+        let bearing: f64 = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
+        let dir = [bearing.cos(), bearing.sin()];
+        let extent = props.half_extents[0] * dir[0].abs() + props.half_extents[1] * dir[1].abs();
+        let dist = extent + scene.robot.push_face + rng.gen_range(r.robot_gap[0]..=r.robot_gap[1]);
+        let facing = bearing + std::f64::consts::PI;
+        let yaw = if rng.gen_bool(0.2) { rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI) } else { facing + 0.6 * standard_normal(rng) };
+        robot = Pose2::new(dist * dir[0], dist * dir[1], wrap_angle(yaw));
+        scene.set_robot_pose(&robot, qpos);
+        let s = sim.start_state(scene, qpos);
+        if sim.robot_contact(&s, &robot) == Contact::Free {
+            start = Some(s);
+            break;
+        }
+    }
+    let start = start?;
+    let ctrl = if rng.gen_bool(0.7) {
+        let heading = (-robot.y).atan2(-robot.x) + 0.4 * standard_normal(rng);
+        let speed = rng.gen_range(0.1..=0.6);
+        let yaw_rate = 0.3 * rng.gen_range(limits[2][0]..=limits[2][1]);
+        crate::guidance::ActionLimits { velocity: limits, duration: r.duration }.clamp_velocity([speed * heading.cos(), speed * heading.sin(), yaw_rate])
+    } else {
+        [rng.gen_range(limits[0][0]..=limits[0][1]), rng.gen_range(limits[1][0]..=limits[1][1]), rng.gen_range(limits[2][0]..=limits[2][1])]
+    };
+    let action = Action::from_duration(ctrl, rng.gen_range(r.duration[0]..=r.duration[1]), scene.timestep);
+    Some(PushDraw { robot, start, action })
+}
+
+/// The samples of task `task` (every task has `chunk` of them but the last).
+pub fn task_samples(samples: usize, chunk: usize, task: usize) -> usize {
+    chunk.min(samples - task * chunk)
+}
+
 /// One task's rows and the signature of the robot as compiled.
 fn run_task(settings: &DatagenSettings, parts: &WorldParts, task: usize, count: usize) -> Result<(Rows, String), DatagenError> {
     let r = &settings.ranges;
-    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-    rng.set_stream(task as u64);
-    let mass = log_uniform(&mut rng, r.mass);
-    let friction = log_uniform(&mut rng, r.friction);
-    let geom = if rng.gen_bool(r.box_probability) {
-        let (hx, hy) = (rng.gen_range(r.box_half_extent[0]..=r.box_half_extent[1]), rng.gen_range(r.box_half_extent[0]..=r.box_half_extent[1]));
-        format!(r#"<geom class="object" type="box" size="{hx} {hy} {}" mass="{mass}" friction="{friction} 0.005 0.0001"/>"#, r.half_height)
-    } else {
-        let rad = rng.gen_range(r.cylinder_radius[0]..=r.cylinder_radius[1]);
-        format!(r#"<geom class="object" type="cylinder" size="{rad} {}" mass="{mass}" friction="{friction} 0.005 0.0001"/>"#, r.half_height)
-    };
-    let loaded = parts.build(&geom, &format!("datagen-{task}"))?;
+    let mut rng = task_rng(settings.seed, task);
+    let object = draw_object(&mut rng, r);
+    let loaded = parts.build(&object.geom, &format!("datagen-{task}"))?;
     let scene = loaded.scene.clone();
     let props = scene.objects[0].properties;
     let mut sim = mujoco_engine(&loaded, PropagationSettings::default());
-    let mut qpos = scene.start_qpos.clone();
-    // The object at the origin, resting on the floor.
-    qpos[scene.objects[0].qpos_adr + 2] = r.half_height;
+    let mut qpos = world_start_qpos(&scene, r);
     let dt = scene.timestep;
-    let limits = scene.robot.velocity_limits;
     let mut rows = Rows::default();
     for _ in 0..count {
-        // A robot pose near the object that does not touch it.
-        let mut robot = Pose2::default();
-        let mut start = None;
-        for _ in 0..50 {
-            let bearing: f64 = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
-            let dir = [bearing.cos(), bearing.sin()];
-            let extent = props.half_extents[0] * dir[0].abs() + props.half_extents[1] * dir[1].abs();
-            let dist = extent + scene.robot.push_face + rng.gen_range(r.robot_gap[0]..=r.robot_gap[1]);
-            let facing = bearing + std::f64::consts::PI;
-            let yaw = if rng.gen_bool(0.2) { rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI) } else { facing + 0.6 * standard_normal(&mut rng) };
-            robot = Pose2::new(dist * dir[0], dist * dir[1], wrap_angle(yaw));
-            scene.set_robot_pose(&robot, &mut qpos);
-            let s = sim.start_state(&scene, &qpos);
-            if sim.robot_contact(&s, &robot) == Contact::Free {
-                start = Some(s);
-                break;
-            }
-        }
-        let Some(start) = start else { continue };
-        let ctrl = if rng.gen_bool(0.7) {
-            let heading = (-robot.y).atan2(-robot.x) + 0.4 * standard_normal(&mut rng);
-            let speed = rng.gen_range(0.1..=0.6);
-            let yaw_rate = 0.3 * rng.gen_range(limits[2][0]..=limits[2][1]);
-            crate::guidance::ActionLimits { velocity: limits, duration: r.duration }.clamp_velocity([speed * heading.cos(), speed * heading.sin(), yaw_rate])
-        } else {
-            [rng.gen_range(limits[0][0]..=limits[0][1]), rng.gen_range(limits[1][0]..=limits[1][1]), rng.gen_range(limits[2][0]..=limits[2][1])]
-        };
-        let action = Action::from_duration(ctrl, rng.gen_range(r.duration[0]..=r.duration[1]), dt);
+        let Some(PushDraw { robot, start, action }) = draw_push(&mut rng, r, &scene, sim.as_mut(), &mut qpos) else { continue };
+        let ctrl = action.ctrl;
         let p = sim.propagate(&start, &action);
         rows.x_r.extend_from_slice(&[robot.x, robot.y, robot.yaw]);
         rows.nu.extend_from_slice(&[props.half_extents[0], props.half_extents[1], props.mass, props.friction]);
@@ -336,7 +414,7 @@ pub fn generate(settings: &DatagenSettings, out: &Path, stop: &AtomicBool, on_pr
                 }
                 // Task k of the whole job: its stream and its size do not depend on the shard.
                 let k = range.start + j;
-                let count = chunk.min(settings.samples - k * chunk);
+                let count = task_samples(settings.samples, chunk, k);
                 match run_task(settings, &parts, k, count) {
                     Ok((rows, sig)) => {
                         results.lock().expect("lock")[j] = Some(rows);

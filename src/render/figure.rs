@@ -456,6 +456,126 @@ pub fn plan_picture(loaded: &LoadedScene, plan: &Plan, opts: &RenderOptions) -> 
     d
 }
 
+/// The rest poses one run of a plan's actions reached (for [`crosscheck_picture`]): poses,
+/// not an engine, so that pictures stay engine-free.
+#[derive(Clone, Debug)]
+pub struct RestPoses {
+    /// What the legend calls the run ("mujoco (the plan)", "rapier").
+    pub label: String,
+    /// Per action: the robot's rest pose, and every object's in the scene's order.
+    pub robot: Vec<Pose2>,
+    pub objects: Vec<Vec<Pose2>>,
+}
+
+/// The dashed outline of the other run's poses.
+fn other_stroke(line: f64) -> Stroke {
+    Stroke::dashed(palette::RANDOM, 1.1 * line, 3.0 * line, 1.8 * line)
+}
+
+/// A plan's rest poses and another run's of the same actions, overlaid (`nudge crosscheck
+/// --picture`): the start arrangement faded; after every action the objects that moved in it,
+/// the plan's filled (light for intermediate poses, solid at the end) and the other run's as
+/// dashed near-black outlines; each moved object's path through its rest poses in both runs
+/// (solid and dashed, one colour per object); the robot's path and rest poses in both (the plan's
+/// coloured by action kind, the other's dashed). `kinds` are the plan's actions' kinds, and both
+/// runs have one entry per action. The poses must fit the scene (checked by the caller).
+pub fn crosscheck_picture(loaded: &LoadedScene, start_qpos: &[f64], kinds: &[ActionKind], plan: &RestPoses, other: &RestPoses, opts: &RenderOptions) -> Drawing {
+    let scene: &Scene = &loaded.scene;
+    let line = super::layout::line_width(opts.width_px);
+    let start_objects = scene.object_poses(start_qpos);
+    let start_robot = scene.robot_pose(start_qpos);
+    let n = kinds.len().min(plan.robot.len()).min(other.robot.len());
+    let states = |run: &RestPoses| -> Vec<Vec<Pose2>> { std::iter::once(start_objects.clone()).chain(run.objects.iter().take(n).cloned()).collect() };
+    let (ours, theirs) = (states(plan), states(other));
+    let moved_at = |run: &[Vec<Pose2>], k: usize, i: usize| crate::plan::objects_moved(std::slice::from_ref(&run[k][i]), std::slice::from_ref(&run[k + 1][i]));
+    let moved: Vec<bool> = (0..scene.objects.len()).map(|i| (0..n).any(|k| moved_at(&ours, k, i) || moved_at(&theirs, k, i))).collect();
+    let path_colors: Vec<Option<Color>> = {
+        let mut k = 0;
+        moved.iter().map(|&m| m.then(|| { k += 1; palette::PATHS[(k - 1) % palette::PATHS.len()] })).collect()
+    };
+    let path_color = path_colors.iter().flatten().next().copied().unwrap_or(palette::PATHS[0]);
+    let mut extra = vec![neutral_faded(line)];
+    extra.push(LegendEntry::area(&format!("Rest poses: {}", plan.label), Some(palette::TARGET.alpha(0.3)), Some(Stroke::solid(palette::TARGET.shade(0.35), 0.8 * line))));
+    extra.push(LegendEntry::area(&format!("Rest poses: {}", other.label), None, Some(other_stroke(line))));
+    if moved.iter().any(|&m| m) {
+        extra.push(LegendEntry::line(&format!("Object paths: {}", plan.label), Stroke::solid(path_color.alpha(0.85), 0.9 * line)));
+        extra.push(LegendEntry::line(&format!("Object paths: {}", other.label), Stroke::dashed(path_color.alpha(0.85), 0.9 * line, 2.5 * line, 1.5 * line)));
+    }
+    let used: Vec<ActionKind> = [ActionKind::Transit, ActionKind::Transfer, ActionKind::Random].into_iter().filter(|k| kinds[..n].contains(k)).collect();
+    for k in used {
+        extra.push(LegendEntry::line(&format!("{}: {}", kind_label(k), plan.label), kind_stroke(k, line)));
+    }
+    if n > 0 {
+        extra.push(LegendEntry::line(&format!("Robot path: {}", other.label), other_stroke(line)));
+    }
+    let fig = Figure::with_entries(loaded, opts, extra, false);
+    let mut d = fig.canvas();
+    fig.draw_static(&mut d);
+    let v = &fig.layout.view;
+    for i in 0..scene.objects.len() {
+        if moved[i] {
+            fig.draw_object(&mut d, i, &start_objects[i], Look::Faded);
+        }
+    }
+    if n > 0 {
+        fig.draw_robot(&mut d, &start_robot, Look::Faded);
+    }
+    // Intermediate rest poses of the objects that moved in that action.
+    for k in 0..n.saturating_sub(1) {
+        for i in 0..scene.objects.len() {
+            if !(moved_at(&ours, k, i) || moved_at(&theirs, k, i)) {
+                continue;
+            }
+            let c = object_color(scene, i);
+            let light = Style::filled_outlined(c.alpha(0.3), Stroke::solid(c.shade(0.35).alpha(0.8), 0.7 * line));
+            for f in &fig.shapes.objects[i] {
+                d.plot("objects-rest", footprint_shape(v, &f.placed(&ours[k + 1][i])), light.clone());
+            }
+        }
+    }
+    // Paths: the objects' centres, then the robot's, in both runs.
+    for i in 0..scene.objects.len() {
+        let Some(c) = path_colors[i] else { continue };
+        for (run, dashed) in [(&ours, false), (&theirs, true)] {
+            let pts: Vec<[f64; 2]> = run.iter().map(|o| v.px([o[i].x, o[i].y])).collect();
+            let s = if dashed { Stroke::dashed(c.alpha(0.85), 0.9 * line, 2.5 * line, 1.5 * line) } else { Stroke::solid(c.alpha(0.85), 0.9 * line) };
+            d.plot("object-paths", Shape::Polyline(pts), Style::stroke(s));
+        }
+    }
+    if n > 0 {
+        let robot_ours: Vec<Pose2> = std::iter::once(start_robot).chain(plan.robot.iter().take(n).copied()).collect();
+        let robot_theirs: Vec<[f64; 2]> = std::iter::once(start_robot).chain(other.robot.iter().take(n).copied()).map(|p| v.px([p.x, p.y])).collect();
+        for (k, p) in robot_ours.iter().enumerate().skip(1).take(n - 1) {
+            fig.draw_robot_outline(&mut d, p, kinds[k - 1]);
+        }
+        fig.draw_path(&mut d, &robot_ours, &kinds[..n], 1.0, true);
+        d.plot("robot-path", Shape::Polyline(robot_theirs), Style::stroke(other_stroke(line)));
+    }
+    // The end arrangement: the plan's solid, the other run's outlined on top.
+    let last_ours = &ours[n];
+    for (i, pose) in last_ours.iter().enumerate() {
+        fig.draw_object(&mut d, i, pose, Look::Solid);
+    }
+    let end_robot = if n > 0 { plan.robot[n - 1] } else { start_robot };
+    fig.draw_robot(&mut d, &end_robot, Look::Solid);
+    let outline = Style::stroke(other_stroke(line));
+    for k in 0..n {
+        for i in 0..scene.objects.len() {
+            if k + 1 == n || moved_at(&ours, k, i) || moved_at(&theirs, k, i) {
+                for f in &fig.shapes.objects[i] {
+                    d.plot("other-rest-poses", footprint_shape(v, &f.placed(&theirs[k + 1][i])), outline.clone());
+                }
+            }
+        }
+        for f in &fig.shapes.robot {
+            d.plot("other-rest-poses", footprint_shape(v, &f.placed(&other.robot[k])), Style::stroke(Stroke::dashed(palette::RANDOM.alpha(if k + 1 == n { 1.0 } else { 0.55 }), 0.8 * line, 2.5 * line, 1.8 * line)));
+        }
+    }
+    fig.draw_object_labels(&mut d, last_ours, &end_robot);
+    fig.finish(&mut d, None);
+    d
+}
+
 /// Frames of a plan's animation: the static scene and the plan's path (faint) drawn once, the
 /// objects and the robot at each sampled state on top.
 pub struct Animation<'a> {

@@ -183,6 +183,23 @@ pub fn render_scene(loaded: &LoadedScene, out: &Path, opts: &RenderOptions) -> R
     write_still(&d, out, format)
 }
 
+/// Draws a plan's rest poses and another run's of the same actions over each other
+/// ([`figure::crosscheck_picture`]); .svg or .png.
+///
+/// # Errors
+/// [`RenderError::UnsupportedExtension`] unless `out` ends in .svg or .png, otherwise as
+/// [`render_scene`].
+pub fn render_crosscheck(loaded: &LoadedScene, plan: &Plan, ours: &figure::RestPoses, theirs: &figure::RestPoses, out: &Path, opts: &RenderOptions) -> Result<(), RenderError> {
+    let format = Format::of(out)?;
+    if format == Format::Gif {
+        return Err(RenderError::InvalidOptions { path: out.into(), message: "a cross-check picture is a still: use .svg or .png".into() });
+    }
+    check_options(opts, out)?;
+    check_plan(loaded, plan, out)?;
+    let kinds: Vec<crate::plan::ActionKind> = plan.actions.iter().map(|a| a.kind).collect();
+    write_still(&figure::crosscheck_picture(loaded, &plan.start_qpos, &kinds, ours, theirs, opts), out, format)
+}
+
 /// Draws a plan: start poses faded, end poses solid, the robot's path through its rest poses
 /// with its outline after each action, goal regions, obstacles and the workspace. For .gif the
 /// plan is re-simulated in the engine that made it, through

@@ -134,6 +134,19 @@ pub fn median(values: impl IntoIterator<Item = f64>) -> Option<f64> {
     Some(if v.len() % 2 == 1 { v[m] } else { (v[m - 1] + v[m]) / 2.0 })
 }
 
+/// The `q` quantile (0 <= q <= 1) of values, by linear interpolation between order statistics
+/// (as [`quartiles`]); `None` when empty.
+pub fn quantile(values: impl IntoIterator<Item = f64>, q: f64) -> Option<f64> {
+    let mut v: Vec<f64> = values.into_iter().collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let h = q.clamp(0.0, 1.0) * (v.len() - 1) as f64;
+    let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
+    Some(v[lo] + (h - lo as f64) * (v[hi] - v[lo]))
+}
+
 /// The quartiles (first, median, third) of values, by linear interpolation between order
 /// statistics (the median is [`median`]'s); `None` when empty.
 pub fn quartiles(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64, f64)> {

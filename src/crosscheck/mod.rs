@@ -1,10 +1,14 @@
 //! Cross-checks: a plan's actions replayed open loop in another engine (or the same engine
 //! under another contact model), action by action, against the rest states the plan recorded.
-//! The divergence is the result, not an error (guide part 5).
+//! The divergence is the result, not an error (guide part 5). [`pushes`] measures single
+//! pushes from datagen's distribution in both engines.
+
+pub mod pushes;
 
 use crate::geometry::{wrap_angle, Pose2};
 use crate::physics::{Action, Engine, EngineKind};
 use crate::plan::{ActionKind, Plan};
+use crate::render::figure::RestPoses;
 use crate::scene::Scene;
 use serde::Serialize;
 
@@ -17,6 +21,9 @@ pub struct PoseDivergence {
     pub position_m: f64,
     /// |yaw difference|, wrapped to [0, pi], rad.
     pub yaw_rad: f64,
+    /// The rest pose in the plan and in the other run.
+    pub plan_pose: Pose2,
+    pub other_pose: Pose2,
 }
 
 /// One action in the other engine.
@@ -54,7 +61,7 @@ pub struct CrossCheck {
 }
 
 fn divergence(name: &str, target: bool, plan: &Pose2, other: &Pose2) -> PoseDivergence {
-    PoseDivergence { name: name.to_string(), target, position_m: plan.position_distance(other), yaw_rad: wrap_angle(plan.yaw - other.yaw).abs() }
+    PoseDivergence { name: name.to_string(), target, position_m: plan.position_distance(other), yaw_rad: wrap_angle(plan.yaw - other.yaw).abs(), plan_pose: *plan, other_pose: *other }
 }
 
 /// Replays `plan` open loop in `engine` (built for `scene`, which may carry other physics):
@@ -114,5 +121,18 @@ pub fn crosscheck(plan: &Plan, scene: &Scene, engine: &mut dyn Engine, physics: 
         first_target_divergence: first,
         solved_in_plan,
         solved_against: scene.is_goal(&state.objects),
+    }
+}
+
+impl CrossCheck {
+    /// The rest poses of both runs, action by action, for a picture (`plan_label` and
+    /// `other_label` name them in its legend).
+    pub fn rest_poses(&self, plan_label: &str, other_label: &str) -> (RestPoses, RestPoses) {
+        let run = |label: &str, pick: fn(&PoseDivergence) -> Pose2| RestPoses {
+            label: label.to_string(),
+            robot: self.actions.iter().map(|a| pick(&a.robot)).collect(),
+            objects: self.actions.iter().map(|a| a.objects.iter().map(pick).collect()).collect(),
+        };
+        (run(plan_label, |d| d.plan_pose), run(other_label, |d| d.other_pose))
     }
 }
