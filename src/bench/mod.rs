@@ -1,10 +1,12 @@
 //! Benchmarks that report ratios measured side by side in one run, and counts noise cannot
 //! touch (steps, propagations): the bridge's overhead (`physics`) and planner trials
-//! (`run`, `record`), and the latency of guidance queries (`guidance`).
+//! (`run`, `record`), the latency of guidance queries (`guidance`), and the open-loop transfer
+//! of plans to other engines and contact models (`transfer`).
 
 pub mod guidance;
 pub mod physics;
 pub mod record;
 pub mod run;
+pub mod transfer;
 pub mod io;
 pub mod report;

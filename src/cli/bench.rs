@@ -23,6 +23,19 @@ pub enum BenchCommand {
     Merge(MergeArgs),
     /// Success curves (PNG and SVG), a Markdown summary and OMPL logs from records.
     Report(ReportArgs),
+    /// The open-loop transfer table of plans replayed in other engines and contact models
+    /// (the records of scripts/bench_crosscheck.sh), with 95 % Wilson intervals.
+    Transfer(TransferArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct TransferArgs {
+    /// Transfer records (JSON lines: one plan replayed one way per line).
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// Write the Markdown table here too (it is always printed).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -115,6 +128,7 @@ pub fn run(args: BenchArgs) -> Result<Outcome, nudge::Error> {
         BenchCommand::Run(a) => run_trials(a),
         BenchCommand::Merge(a) => merge(a),
         BenchCommand::Report(a) => report(a),
+        BenchCommand::Transfer(a) => transfer(a),
     }
 }
 
@@ -312,6 +326,25 @@ fn merge(args: MergeArgs) -> Result<Outcome, nudge::Error> {
     let records = io::merge(&args.inputs).map_err(|e| usage(e.to_string()))?;
     io::write_records(&args.out, &records).map_err(|e| io_error(&args.out, e))?;
     eprintln!("wrote {} ({} records from {} files)", args.out.display(), records.len(), args.inputs.len());
+    Ok(Outcome::Success)
+}
+
+fn transfer(args: TransferArgs) -> Result<Outcome, nudge::Error> {
+    use nudge::bench::transfer;
+    let mut records = Vec::new();
+    for path in &args.inputs {
+        records.extend(transfer::read(path)?);
+    }
+    if records.is_empty() {
+        return Err(usage(format!("{}: no records", args.inputs[0].display())));
+    }
+    let table = transfer::markdown(&records);
+    if let Some(out) = &args.out {
+        let inputs: Vec<(&Path, &'static str)> = args.inputs.iter().map(|p| (p.as_path(), "records")).collect();
+        nudge::files::check_output(out, &inputs)?;
+        std::fs::write(out, &table).map_err(|e| io_error(out, e))?;
+    }
+    out!("{table}");
     Ok(Outcome::Success)
 }
 

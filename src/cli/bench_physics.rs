@@ -1,4 +1,5 @@
-use super::{EngineArg, Outcome};
+use super::physics_args::parse_engine;
+use super::Outcome;
 use clap::Args;
 use nudge::physics::PhysicsOverrides;
 use std::path::PathBuf;
@@ -19,12 +20,22 @@ pub struct BenchPhysicsArgs {
     /// Print JSON lines instead of a table.
     #[arg(long)]
     pub json: bool,
-    #[command(flatten)]
-    pub engine: EngineArg,
+    /// The engines to measure, comma-separated (`mujoco,rapier`): several are measured in one
+    /// run, interleaved round by round, and the table gives each one's propagate step rate over
+    /// the first's.
+    #[arg(long = "engine", value_name = "ENGINE[,ENGINE]", value_delimiter = ',', default_value = "mujoco")]
+    pub engines: Vec<String>,
 }
 
 pub fn run(args: BenchPhysicsArgs) -> Result<Outcome, nudge::Error> {
-    let engine = args.engine.kind()?;
+    let mut engines = Vec::new();
+    for name in &args.engines {
+        let e = parse_engine("--engine", name.trim())?;
+        if engines.contains(&e) {
+            return Err(nudge::Error::Usage(format!("--engine {}: {} is named twice", args.engines.join(","), e)));
+        }
+        engines.push(e);
+    }
     let mut scenes = args.scenes.clone();
     if scenes.is_empty() {
         let dir = PathBuf::from("scenes");
@@ -36,20 +47,28 @@ pub fn run(args: BenchPhysicsArgs) -> Result<Outcome, nudge::Error> {
         return Err(nudge::Error::Usage("--actions and --rounds must be at least 1".into()));
     }
     if !args.json {
-        outln!("{:<28} {:>7} {:>7} {:>12} {:>12} {:>14} {:>10} {:>9}", "scene", "actions", "valid", "steps/action", "bare step/s", "propagate st/s", "ratio", "ms/action");
+        outln!("{:<28} {:<7} {:>7} {:>7} {:>12} {:>12} {:>14} {:>10} {:>9} {:>9}", "scene", "engine", "actions", "valid", "steps/action", "bare step/s", "propagate st/s", "ratio", "ms/action", "vs first");
     }
     for path in &scenes {
         let loaded = nudge::open_scene(path, &PhysicsOverrides::default())?;
-        let mut sim = nudge::physics::open_engine(engine, &loaded, &PhysicsOverrides::default(), Default::default())?;
-        let b = nudge::bench::physics::run(&loaded.scene, sim.as_mut(), args.actions, args.rounds, args.seed);
-        if args.json {
-            outln!("{}", serde_json::to_string(&b).expect("serialisable"));
-        } else {
-            outln!(
-                "{:<28} {:>7} {:>7} {:>12.0} {:>12.0} {:>14.0} {:>10.3} {:>9.3}",
-                path.display(), b.actions, b.valid_actions, b.mean_steps_per_action, b.bare_steps_per_s, b.propagate_steps_per_s, b.overhead_ratio, b.mean_propagate_ms
-            );
+        let mut sims = Vec::with_capacity(engines.len());
+        for &e in &engines {
+            sims.push(nudge::physics::open_engine(e, &loaded, &PhysicsOverrides::default(), Default::default())?);
         }
+        for b in nudge::bench::physics::run_interleaved(&loaded.scene, &mut sims, args.actions, args.rounds, args.seed) {
+            if args.json {
+                outln!("{}", serde_json::to_string(&b).expect("serialisable"));
+            } else {
+                outln!(
+                    "{:<28} {:<7} {:>7} {:>7} {:>12.0} {:>12.0} {:>14.0} {:>10.3} {:>9.3} {:>9}",
+                    path.display(), b.engine, b.actions, b.valid_actions, b.mean_steps_per_action, b.bare_steps_per_s, b.propagate_steps_per_s, b.overhead_ratio, b.mean_propagate_ms,
+                    b.propagate_rate_vs_first.map_or("-".to_string(), |r| format!("{r:.3}x"))
+                );
+            }
+        }
+    }
+    if !args.json && engines.len() > 1 {
+        outln!("vs first: propagate steps/s over {}'s, measured interleaved round by round on the same actions", engines[0]);
     }
     Ok(Outcome::Success)
 }

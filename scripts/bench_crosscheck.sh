@@ -1,0 +1,126 @@
+#!/usr/bin/env bash
+# Plan robustness across engines and contact models (BENCHMARKS.md section 10): plans made in
+# MuJoCo, replayed open loop (`nudge crosscheck`) in rapier and in MuJoCo under other contact
+# models (elliptic cone, condim 4, condim 6, every object's friction +20 % and -20 %), and plans
+# made in rapier replayed in MuJoCo. Per scene, plan engine and variant, `nudge bench transfer`
+# turns the records into the open-loop transfer rate (every action still valid and every target
+# in its goal) among the solved plans, with 95 % Wilson intervals.
+#   scripts/bench_crosscheck.sh [SEEDS] [STEP_LIMIT] [SCENE...]
+# Defaults: seeds 1..4, a search budget of 250000 steps (and shortcutting within half the
+# search's steps), the six shipped slalom/wall/abc scenes. The budget is in steps, not seconds,
+# so that the same seeds give the same plans on any machine. Plans are planned on one thread.
+# Writes $OUT/plans/<scene>.<engine>.<seed>.plan.json, $OUT/checks/*.json (crosscheck reports),
+# $OUT/records.jsonl (one line per plan and variant) and $OUT/transfer.md (the table); OUT is
+# results/crosscheck unless NUDGE_CROSSCHECK_OUT says otherwise. Finished plans and checks are
+# kept: a second run goes on where the first stopped (delete the folder to start afresh).
+# NUDGE_BIN names the nudge binary (default: target/release/nudge, built first).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seeds="${1:-4}"
+step_limit="${2:-250000}"
+shift 2 2>/dev/null || shift $#
+scenes=("$@")
+(( ${#scenes[@]} )) || scenes=(scenes/slalom.xml scenes/slalom_slippery.xml scenes/long_slalom.xml scenes/movable_wall.xml scenes/abc.xml scenes/dual_slalom.xml)
+out="${NUDGE_CROSSCHECK_OUT:-results/crosscheck}"
+if [[ -z "${NUDGE_BIN:-}" ]]; then
+    cargo build --release --locked --quiet
+    nudge=./target/release/nudge
+else
+    nudge="$NUDGE_BIN"
+fi
+python=python3
+[[ -x .venv/bin/python ]] && python=.venv/bin/python
+mkdir -p "$out/plans" "$out/checks"
+plan_flags=(--threads 1 --time-limit 0 --step-limit "$step_limit" --param shortcut_step_ratio=0.5 --quiet)
+
+# The variants of a MuJoCo plan's replay, name|flags; FRICTION_UP and FRICTION_DOWN are filled
+# in per scene from its objects' frictions.
+mujoco_variants=(
+    "rapier|--against rapier"
+    "elliptic|--against mujoco --cone elliptic"
+    "condim4|--against mujoco --condim 4"
+    "condim6|--against mujoco --condim 6"
+    "friction+20|--against mujoco FRICTION_UP"
+    "friction-20|--against mujoco FRICTION_DOWN"
+)
+rapier_variants=("mujoco|--against mujoco")
+
+# --object-friction NAME=MU*FACTOR for every object of a scene.
+friction_flags() {
+    "$nudge" inspect "$1" --json | "$python" -c '
+import json, sys
+factor = float(sys.argv[1])
+for o in json.load(sys.stdin)["objects"]:
+    print("--object-friction %s=%.6g" % (o["name"], o["friction"] * factor), end=" ")
+' "$2"
+}
+
+for scene in "${scenes[@]}"; do
+    name="$(basename "$scene" .xml)"
+    up="$(friction_flags "$scene" 1.2)"
+    down="$(friction_flags "$scene" 0.8)"
+    for engine in mujoco rapier; do
+        for seed in $(seq 1 "$seeds"); do
+            plan="$out/plans/$name.$engine.$seed.plan.json"
+            if [[ ! -f "$plan" ]]; then
+                status=0
+                "$nudge" plan "$scene" --engine "$engine" --seed "$seed" "${plan_flags[@]}" --out "${plan%.json}.partial.json" || status=$?
+                if (( status > 1 )); then
+                    echo "scripts/bench_crosscheck.sh: nudge plan $scene --engine $engine --seed $seed failed (exit $status)" >&2
+                    exit "$status"
+                fi
+                mv "${plan%.json}.partial.json" "$plan"
+            fi
+            if [[ "$engine" == mujoco ]]; then variants=("${mujoco_variants[@]}"); else variants=("${rapier_variants[@]}"); fi
+            for v in "${variants[@]}"; do
+                variant="${v%%|*}"
+                flags="${v#*|}"
+                flags="${flags/FRICTION_UP/$up}"
+                flags="${flags/FRICTION_DOWN/$down}"
+                check="$out/checks/$name.$engine.$seed.$variant.json"
+                [[ -f "$check" ]] && continue
+                # shellcheck disable=SC2086 # the flags are words
+                "$nudge" crosscheck "$plan" $flags --json > "$check.partial"
+                mv "$check.partial" "$check"
+            done
+        done
+    done
+done
+
+# One record per plan and variant: the plan's own outcome and the replay's.
+"$python" - "$out" "${scenes[@]}" <<'EOF'
+import json, os, sys
+out, scenes = sys.argv[1], sys.argv[2:]
+names = [os.path.basename(s)[:-len(".xml")] for s in scenes]
+lines = []
+for f in sorted(os.listdir(os.path.join(out, "checks"))):
+    if not f.endswith(".json"):
+        continue
+    scene, engine, seed, variant = f[:-len(".json")].split(".", 3)
+    if scene not in names:
+        continue
+    plan = json.load(open(os.path.join(out, "plans", f"{scene}.{engine}.{seed}.plan.json")))
+    r = json.load(open(os.path.join(out, "checks", f)))
+    targets = [o["position_m"] for a in r["actions"] for o in a["objects"] if o["target"]]
+    lines.append({
+        "scene": scene,
+        "plan_engine": engine,
+        "seed": int(seed),
+        "variant": variant,
+        "against": r["against"],
+        "physics": r["physics"],
+        "plan_solved": plan["solved"],
+        "actions": len(plan["actions"]),
+        "all_valid": r["all_valid"],
+        "solved_against": r["solved_against"],
+        "first_invalid": next((a["index"] for a in r["actions"] if not a["valid"]), None),
+        "first_target_divergence": r["first_target_divergence"],
+        "max_target_divergence_m": max(targets, default=0.0),
+    })
+order = {n: i for i, n in enumerate(names)}
+lines.sort(key=lambda l: (order[l["scene"]], l["plan_engine"], l["variant"], l["seed"]))
+with open(os.path.join(out, "records.jsonl"), "w") as fh:
+    for l in lines:
+        fh.write(json.dumps(l, sort_keys=True) + "\n")
+EOF
+"$nudge" bench transfer "$out/records.jsonl" --out "$out/transfer.md"
