@@ -87,10 +87,12 @@ for scene in "${scenes[@]}"; do
     done
 done
 
-# One record per plan and variant: the plan's own outcome and the replay's.
-"$python" - "$out" "${scenes[@]}" <<'EOF'
+# One record per plan and variant: the plan's own outcome and the replay's, in the order of
+# the scenes and variants above.
+order="$(for v in "${mujoco_variants[@]}" "${rapier_variants[@]}"; do printf '%s,' "${v%%|*}"; done)"
+"$python" - "$out" "$order" "${scenes[@]}" <<'EOF'
 import json, os, sys
-out, scenes = sys.argv[1], sys.argv[2:]
+out, variants, scenes = sys.argv[1], sys.argv[2].strip(",").split(","), sys.argv[3:]
 names = [os.path.basename(s)[:-len(".xml")] for s in scenes]
 lines = []
 for f in sorted(os.listdir(os.path.join(out, "checks"))):
@@ -118,7 +120,7 @@ for f in sorted(os.listdir(os.path.join(out, "checks"))):
         "max_target_divergence_m": max(targets, default=0.0),
     })
 order = {n: i for i, n in enumerate(names)}
-lines.sort(key=lambda l: (order[l["scene"]], l["plan_engine"], l["variant"], l["seed"]))
+lines.sort(key=lambda l: (order[l["scene"]], l["plan_engine"], variants.index(l["variant"]), l["seed"]))
 with open(os.path.join(out, "records.jsonl"), "w") as fh:
     for l in lines:
         fh.write(json.dumps(l, sort_keys=True) + "\n")

@@ -158,3 +158,132 @@ fn bench_records_name_a_non_default_engine_and_resume_keeps_engines_apart() {
     assert_eq!(mixed.code, 2, "a MuJoCo run may not resume a rapier study: {mixed:?}");
     assert!(mixed.stderr.contains("--engine rapier"), "{mixed:?}");
 }
+
+#[test]
+fn crosscheck_pushes_reports_each_object_class_as_a_table_and_as_json() {
+    let t = TempDir::with_scenes("crosscheck-pushes");
+    let args = ["crosscheck", "pushes", "--robot", "mjcf/robots/gripper.xml", "--samples", "60", "--seed", "3", "--json"];
+    let one = nudge(&t, &[&args[..], &["--threads", "1"]].concat());
+    assert_eq!(one.code, 0, "{one:?}");
+    let r: Value = serde_json::from_str(&one.stdout).unwrap();
+    assert_eq!((r["reference"].as_str(), r["against"].as_str(), r["requested_samples"].as_u64()), (Some("mujoco"), Some("rapier"), Some(60)), "{r}");
+    let classes = r["classes"].as_array().unwrap();
+    let names: Vec<&str> = classes.iter().map(|c| c["class"].as_str().unwrap()).collect();
+    assert_eq!(names, ["box", "cylinder", "all"]);
+    // Seed 3 draws a box for the first 50 pushes and a cylinder for the last 10 (datagen's tasks).
+    assert_eq!((classes[0]["samples"].as_u64(), classes[1]["samples"].as_u64(), classes[2]["samples"].as_u64()), (Some(50), Some(10), Some(60)), "{r}");
+    for c in classes {
+        let agree = c["validity_agreement"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&agree), "{c}");
+        assert!(c["moved"].as_u64().unwrap() > 0, "some pushes reach the object: {c}");
+        for key in ["position_m", "yaw_rad", "moved_position_m", "rest_time_abs_diff_s"] {
+            let (m, p) = (c[key]["median"].as_f64().unwrap(), c[key]["p90"].as_f64().unwrap());
+            assert!(0.0 <= m && m <= p, "{key}: {c}");
+        }
+        assert!(c["moved_position_m"]["p90"].as_f64().unwrap() > 0.0, "the engines differ on pushes that move the object: {c}");
+    }
+    // The same report on two threads, and none of the pushes differs in the same engine and physics.
+    let two = nudge(&t, &[&args[..], &["--threads", "2"]].concat());
+    assert_eq!(two.stdout, one.stdout);
+    let same = nudge(&t, &["crosscheck", "pushes", "--robot", "mjcf/robots/gripper.xml", "--samples", "60", "--seed", "3", "--against", "mujoco", "--json"]);
+    let r: Value = serde_json::from_str(&same.stdout).unwrap();
+    for c in r["classes"].as_array().unwrap() {
+        assert_eq!(c["validity_agreement"].as_f64(), Some(1.0), "{c}");
+        assert_eq!((c["position_m"]["p90"].as_f64(), c["rest_time_abs_diff_s"]["p90"].as_f64()), (Some(0.0), Some(0.0)), "{c}");
+    }
+    // Another contact model differs, and says which.
+    let elliptic = nudge(&t, &["crosscheck", "pushes", "--robot", "mjcf/robots/gripper.xml", "--samples", "50", "--seed", "3", "--against", "mujoco", "--cone", "elliptic"]);
+    assert_eq!(elliptic.code, 0, "{elliptic:?}");
+    let lines: Vec<&str> = elliptic.stdout.lines().collect();
+    assert!(lines[0].contains("MuJoCo against mujoco (--cone elliptic)"), "{elliptic:?}");
+    assert!(lines.iter().any(|l| l.starts_with("class ") && l.contains("agree") && l.contains("position m")), "{elliptic:?}");
+    for class in ["box ", "cylinder ", "all "] {
+        assert!(lines.iter().any(|l| l.starts_with(class)), "a row for {class}: {elliptic:?}");
+    }
+    let cylinder = lines.iter().find(|l| l.starts_with("cylinder ")).unwrap();
+    assert!(cylinder.contains(" - "), "50 pushes of seed 3 are all of a box: {elliptic:?}");
+}
+
+#[test]
+fn crosscheck_pushes_refuses_bad_input_with_one_line() {
+    let t = TempDir::with_scenes("crosscheck-pushes-errors");
+    let pushes = |extra: &[&str]| nudge(&t, &[&["crosscheck", "pushes", "--samples", "5"][..], extra].concat());
+    assert_bad_input(&pushes(&["--robot", "mjcf/robots/nosuch.xml"]), &["mjcf/robots/nosuch.xml", "cannot read the robot"], "unknown robot file");
+    assert_bad_input(&nudge(&t, &["crosscheck", "pushes", "--robot", "mjcf/robots/gripper.xml", "--samples", "0"]), &["--samples", "at least 1"], "no samples");
+    assert_bad_input(&pushes(&["--robot", "mjcf/robots/gripper.xml", "--against", "ode"]), &["--against ode", "unknown engine"], "unknown engine");
+    assert_bad_input(&pushes(&["--robot", "mjcf/robots/gripper.xml", "--cone", "elliptic"]), &["--cone elliptic", "rapier has no counterpart"], "MuJoCo flag with rapier");
+    assert_bad_input(&pushes(&["--robot", "mjcf/robots/claw.xml"]), &["mjcf/robots/claw.xml", "rapier cannot load body 'robot'"], "a mesh robot in rapier");
+    assert_bad_input(&pushes(&["--robot", "mjcf/robots/gripper.xml", "--against", "mujoco", "--object-friction", "box=0.3"]), &["--object-friction", "'box'"], "an object the world does not have");
+}
+
+#[test]
+fn crosscheck_draws_both_engines_rest_poses_over_each_other() {
+    let t = TempDir::with_scenes("crosscheck-picture");
+    let sim = nudge(&t, &["simulate", "scenes/push_one.xml", "--action", "0.3,0,0,1.0", "--action", "0.3,0,0,1.2", "--out", "m.json"]);
+    assert!(sim.code == 0 || sim.code == 1, "{sim:?}");
+    let out = nudge(&t, &["crosscheck", "m.json", "--against", "rapier", "--picture", "x.svg"]);
+    assert_eq!(out.code, 0, "{out:?}");
+    let svg = std::fs::read_to_string(t.join("x.svg")).unwrap();
+    assert!(svg.starts_with("<svg") || svg.starts_with("<?xml"), "{}", &svg[..100.min(svg.len())]);
+    for label in ["Rest poses: mujoco (the plan)", "Rest poses: rapier", "Robot path: rapier", "Object paths: rapier"] {
+        assert!(svg.contains(label), "the legend names {label:?}");
+    }
+    // The other run's poses are drawn where that run put them: its last box pose is not the plan's.
+    let r: Value = serde_json::from_str(&nudge(&t, &["crosscheck", "m.json", "--against", "rapier", "--json", "--picture", "x.png"]).stdout).unwrap();
+    let last = &r["actions"][1]["objects"][0];
+    assert_ne!(last["plan_pose"], last["other_pose"], "{last}");
+    let png = std::fs::read(t.join("x.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    assert_bad_input(&nudge(&t, &["crosscheck", "m.json", "--against", "rapier", "--picture", "x.gif"]), &["--picture x.gif", ".svg or .png"], "an animated cross-check");
+    assert_bad_input(&nudge(&t, &["crosscheck", "m.json", "--against", "rapier", "--picture", "x.txt"]), &["x.txt"], "an unknown picture format");
+}
+
+#[test]
+fn bench_physics_measures_both_engines_in_one_run() {
+    let out = nudge(&repo(), &["bench-physics", "scenes/push_one.xml", "--engine", "mujoco,rapier", "--actions", "6", "--rounds", "1", "--json"]);
+    assert_eq!(out.code, 0, "{out:?}");
+    let lines: Vec<Value> = out.stdout.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 2, "{out:?}");
+    assert_eq!((lines[0]["engine"].as_str(), lines[1]["engine"].as_str()), (Some("mujoco"), Some("rapier")));
+    assert!(lines[0].get("propagate_rate_vs_first").is_none());
+    let ratio = lines[1]["propagate_rate_vs_first"].as_f64().unwrap();
+    let want = lines[1]["propagate_steps_per_s"].as_f64().unwrap() / lines[0]["propagate_steps_per_s"].as_f64().unwrap();
+    assert!((ratio - want).abs() < 1e-9 * want, "{ratio} vs {want}");
+    assert_eq!(lines[0]["actions"], lines[1]["actions"]);
+    assert_bad_input(&nudge(&repo(), &["bench-physics", "scenes/push_one.xml", "--engine", "mujoco,mujoco"]), &["--engine mujoco,mujoco", "twice"], "an engine named twice");
+    assert_bad_input(&nudge(&repo(), &["bench-physics", "scenes/push_one.xml", "--engine", "mujoco,ode"]), &["--engine ode", "unknown engine"], "an unknown engine");
+}
+
+/// scripts/bench_crosscheck.sh in its small mode: one seed of push_one with a small step budget.
+#[test]
+fn the_crosscheck_study_runs_in_small_mode_and_writes_its_records_and_table() {
+    let t = TempDir::new("crosscheck-study");
+    let run = || {
+        let o = Command::new("bash")
+            .arg(repo().join("scripts/bench_crosscheck.sh"))
+            .args(["1", "20000", "scenes/push_one.xml"])
+            .env("NUDGE_BIN", env!("CARGO_BIN_EXE_nudge"))
+            .env("NUDGE_CROSSCHECK_OUT", t.path())
+            .output()
+            .expect("run the script");
+        Out::from_output(o, &"scripts/bench_crosscheck.sh")
+    };
+    let out = run();
+    assert_eq!(out.code, 0, "{out:?}");
+    let records: Vec<Value> = std::fs::read_to_string(t.join("records.jsonl")).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let variants: Vec<(&str, &str)> = records.iter().map(|r| (r["plan_engine"].as_str().unwrap(), r["variant"].as_str().unwrap())).collect();
+    assert_eq!(
+        variants,
+        [("mujoco", "rapier"), ("mujoco", "elliptic"), ("mujoco", "condim4"), ("mujoco", "condim6"), ("mujoco", "friction+20"), ("mujoco", "friction-20"), ("rapier", "mujoco")]
+    );
+    let up = records.iter().find(|r| r["variant"] == "friction+20").unwrap();
+    assert_eq!(up["physics"], "--object-friction box=0.48", "push_one's box has friction 0.4: {up}");
+    let table = std::fs::read_to_string(t.join("transfer.md")).unwrap();
+    assert!(table.contains("Plans made in mujoco") && table.contains("Plans made in rapier") && table.contains("| push_one |"), "{table}");
+    assert_eq!(out.stdout, table, "the table is printed too");
+    // A second run keeps what the first made and writes the same records.
+    let before = std::fs::read_to_string(t.join("records.jsonl")).unwrap();
+    assert_eq!(run().code, 0);
+    assert_eq!(std::fs::read_to_string(t.join("records.jsonl")).unwrap(), before);
+    assert_bad_input(&nudge(&repo(), &["bench", "transfer", t.join("transfer.md").to_str().unwrap()]), &["transfer.md", "not a transfer record"], "a file that is not records");
+}

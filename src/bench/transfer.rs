@@ -90,7 +90,16 @@ pub fn markdown(records: &[TransferRecord]) -> String {
         let mine: Vec<&TransferRecord> = records.iter().filter(|r| r.plan_engine == engine).collect();
         let variants = ordered(mine.iter().map(|r| r.variant.as_str()));
         let scenes = ordered(mine.iter().map(|r| r.scene.as_str()));
-        let replay = |v: &str| mine.iter().find(|r| r.variant == v).map(|r| if r.physics.is_empty() { r.against.clone() } else { format!("{} {}", r.against, r.physics) }).unwrap_or_default();
+        // A variant's flags, or each scene's when they differ (friction +-20 % of each object's own).
+        let replay = |v: &str| {
+            let flags = ordered(mine.iter().filter(|r| r.variant == v).map(|r| r.physics.as_str()));
+            let against = mine.iter().find(|r| r.variant == v).map_or("", |r| r.against.as_str());
+            let one = |p: &str| if p.is_empty() { format!("`{against}`") } else { format!("`{against} {p}`") };
+            match flags.as_slice() {
+                [p] => one(p),
+                many => format!("per scene {}", many.iter().map(|p| one(p)).collect::<Vec<_>>().join(", ")),
+            }
+        };
         let _ = writeln!(s, "Plans made in {engine}, replayed open loop. A cell: plans that transfer (every action valid, every target in its goal) / plans solved in {engine}, the rate and its 95 % Wilson interval.\n");
         let _ = writeln!(s, "| scene | plans (solved) | {} |", variants.join(" | "));
         let _ = writeln!(s, "|---|---:|{}", "---:|".repeat(variants.len()));
@@ -108,7 +117,7 @@ pub fn markdown(records: &[TransferRecord]) -> String {
             let cms: Vec<String> = cells.iter().map(|c| c.median_divergence_m.map_or("-".to_string(), |m| format!("{:.1}", 100.0 * m))).collect();
             let _ = writeln!(divergence, "| {name} | {} |", cms.join(" | "));
         }
-        let _ = writeln!(s, "\nThe replays: {}.\n", variants.iter().map(|v| format!("{v} = `{}`", replay(v))).collect::<Vec<_>>().join("; "));
+        let _ = writeln!(s, "\nThe replays: {}.\n", variants.iter().map(|v| format!("{v} = {}", replay(v))).collect::<Vec<_>>().join("; "));
         let _ = writeln!(s, "Median over the solved plans of the largest distance of a target from the plan's rest position after any action (cm):\n");
         let _ = writeln!(s, "| scene | {} |", variants.join(" | "));
         let _ = writeln!(s, "|---|{}", "---:|".repeat(variants.len()));
