@@ -6,17 +6,19 @@
 # turns the records into the open-loop transfer rate (every action still valid and every target
 # in its goal) among the solved plans, with 95 % Wilson intervals.
 #   scripts/bench_crosscheck.sh [SEEDS] [STEP_LIMIT] [SCENE...]
-# Defaults: seeds 1..4, a search budget of 250000 steps (and shortcutting within half the
+# Defaults: seeds 1..8, a search budget of 250000 steps (and shortcutting within half the
 # search's steps), the six shipped slalom/wall/abc scenes. The budget is in steps, not seconds,
 # so that the same seeds give the same plans on any machine. Plans are planned on one thread.
 # Writes $OUT/plans/<scene>.<engine>.<seed>.plan.json, $OUT/checks/*.json (crosscheck reports),
-# $OUT/records.jsonl (one line per plan and variant) and $OUT/transfer.md (the table); OUT is
+# $OUT/records.jsonl (one line per plan and variant), $OUT/transfer.md (the table) and, per scene,
+# $OUT/<scene>.mujoco.<seed>.rapier.svg (the crosscheck picture of its first solved MuJoCo plan
+# replayed in rapier); OUT is
 # results/crosscheck unless NUDGE_CROSSCHECK_OUT says otherwise. Finished plans and checks are
 # kept: a second run goes on where the first stopped (delete the folder to start afresh).
 # NUDGE_BIN names the nudge binary (default: target/release/nudge, built first).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seeds="${1:-4}"
+seeds="${1:-8}"
 step_limit="${2:-250000}"
 shift 2 2>/dev/null || shift $#
 scenes=("$@")
@@ -125,4 +127,15 @@ with open(os.path.join(out, "records.jsonl"), "w") as fh:
     for l in lines:
         fh.write(json.dumps(l, sort_keys=True) + "\n")
 EOF
+# A picture per scene: its first solved MuJoCo plan and that plan's replay in rapier.
+for scene in "${scenes[@]}"; do
+    name="$(basename "$scene" .xml)"
+    for seed in $(seq 1 "$seeds"); do
+        plan="$out/plans/$name.mujoco.$seed.plan.json"
+        if "$python" -c 'import json, sys; sys.exit(0 if json.load(open(sys.argv[1]))["solved"] else 1)' "$plan"; then
+            "$nudge" crosscheck "$plan" --against rapier --picture "$out/$name.mujoco.$seed.rapier.svg" > /dev/null 2>&1
+            break
+        fi
+    done
+done
 "$nudge" bench transfer "$out/records.jsonl" --out "$out/transfer.md"

@@ -281,6 +281,9 @@ fn the_crosscheck_study_runs_in_small_mode_and_writes_its_records_and_table() {
     let table = std::fs::read_to_string(t.join("transfer.md")).unwrap();
     assert!(table.contains("Plans made in mujoco") && table.contains("Plans made in rapier") && table.contains("| push_one |"), "{table}");
     assert_eq!(out.stdout, table, "the table is printed too");
+    if records[0]["plan_solved"] == true {
+        assert!(std::fs::read_to_string(t.join("push_one.mujoco.1.rapier.svg")).unwrap().contains("Rest poses: rapier"), "the scene's picture");
+    }
     // A second run keeps what the first made and writes the same records.
     let before = std::fs::read_to_string(t.join("records.jsonl")).unwrap();
     assert_eq!(run().code, 0);

@@ -82,7 +82,8 @@ fn ordered<'a>(values: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
 }
 
 /// The Markdown tables: per plan engine, one row per scene (and one for all of them pooled),
-/// one column per variant; a cell is `transferred/solved rate [low, high]`, and a second table
+/// one column per variant; a cell is `transferred/solved rate [low, high]` (`-` without solved
+/// plans), and a second table
 /// gives the median largest target divergence.
 pub fn markdown(records: &[TransferRecord]) -> String {
     let mut s = String::new();
@@ -97,7 +98,11 @@ pub fn markdown(records: &[TransferRecord]) -> String {
             let one = |p: &str| if p.is_empty() { format!("`{against}`") } else { format!("`{against} {p}`") };
             match flags.as_slice() {
                 [p] => one(p),
-                many => format!("per scene {}", many.iter().map(|p| one(p)).collect::<Vec<_>>().join(", ")),
+                many => many
+                    .iter()
+                    .map(|p| format!("{} ({})", one(p), ordered(mine.iter().filter(|r| r.variant == v && r.physics == *p).map(|r| r.scene.as_str())).join(", ")))
+                    .collect::<Vec<_>>()
+                    .join(", "),
             }
         };
         let _ = writeln!(s, "Plans made in {engine}, replayed open loop. A cell: plans that transfer (every action valid, every target in its goal) / plans solved in {engine}, the rate and its 95 % Wilson interval.\n");
@@ -112,7 +117,7 @@ pub fn markdown(records: &[TransferRecord]) -> String {
             let cells: Vec<Cell> = variants.iter().map(|v| cell(&rs.iter().copied().filter(|r| r.variant == *v).collect::<Vec<_>>())).collect();
             let plans: usize = cells.first().map_or(0, |c| c.plans);
             let solved = cells.first().map_or(0, |c| c.transfer.n);
-            let texts: Vec<String> = cells.iter().map(|c| format!("{}/{} {}", c.transfer.successes, c.transfer.n, c.transfer)).collect();
+            let texts: Vec<String> = cells.iter().map(|c| if c.transfer.n == 0 { "-".to_string() } else { format!("{}/{} {}", c.transfer.successes, c.transfer.n, c.transfer) }).collect();
             let _ = writeln!(s, "| {name} | {plans} ({solved}) | {} |", texts.join(" | "));
             let cms: Vec<String> = cells.iter().map(|c| c.median_divergence_m.map_or("-".to_string(), |m| format!("{:.1}", 100.0 * m))).collect();
             let _ = writeln!(divergence, "| {name} | {} |", cms.join(" | "));
@@ -173,5 +178,12 @@ mod tests {
         assert!(md.contains(&format!("| all scenes | 4 (3) | 1/3 {} | 3/3 {} |", Rate::new(1, 3), Rate::new(3, 3))), "{md}");
         assert!(md.contains("elliptic = `mujoco --cone elliptic`"), "{md}");
         assert!(md.contains("| slalom | 15.5 | 0.3 |"), "{md}");
+        let mut none = rs.clone();
+        none.push(record("dual", "mujoco", 1, "rapier", false, false, false, 0.0));
+        none.push(record("dual", "mujoco", 1, "elliptic", false, false, false, 0.0));
+        assert!(markdown(&none).contains("| dual | 1 (0) | - | - |"), "no solved plan, no rate");
+        let mut per_scene = rs.clone();
+        per_scene[6].physics = "--object-friction a=1".into();
+        assert!(markdown(&per_scene).contains("rapier = `rapier` (slalom), `rapier --object-friction a=1` (abc)"), "{}", markdown(&per_scene));
     }
 }
