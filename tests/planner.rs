@@ -332,6 +332,26 @@ fn nudge_shortcut_shortens_a_written_plan_and_its_result_replays() {
 }
 
 #[test]
+fn a_movable_obstacle_across_the_way_is_passed_off_centre_in_a_short_plan() {
+    // movable_wall: the box's straight way to its goal crosses the movable wall, which jams in
+    // the pocket's mouth when pushed square; the carry shortcutter sends the box through it off
+    // centre, so that the wall swings aside, and the plan becomes a straight carry.
+    let dir = TempDir::new("planner-movable-wall");
+    let raw = dir.join("raw.json");
+    let o = Command::new(bin()).args(["plan", "scenes/movable_wall.xml", "--seed", "6", "--threads", "1", "--time-limit", "0", "--quiet", "--param", "shortcutters=none", "--out"]).arg(&raw).output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let short = dir.join("short.json");
+    let s = Command::new(bin()).arg("shortcut").arg(&raw).args(["--param", "shortcutters=carry", "--quiet", "--out"]).arg(&short).output().unwrap();
+    assert_eq!(s.status.code(), Some(0), "{}", String::from_utf8_lossy(&s.stderr));
+    let after = read_json(&short);
+    let n = after["actions"].as_array().unwrap().len();
+    assert!(n <= 10, "{n} actions");
+    assert_eq!(after["stats"]["shortcut"]["accepted"][0], serde_json::json!(["carry", 1]), "{}", after["stats"]["shortcut"]);
+    let r = Command::new(bin()).arg("replay").arg(&short).output().unwrap();
+    assert_eq!(r.status.code(), Some(0), "{}", String::from_utf8_lossy(&r.stdout));
+}
+
+#[test]
 fn nudge_shortcut_refuses_a_plan_that_does_not_reach_the_goal_or_does_not_reproduce() {
     let dir = TempDir::new("planner-shortcut-bad");
     let raw = dir.join("raw.json");

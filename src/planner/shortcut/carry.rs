@@ -22,6 +22,10 @@
 //! The episodes are carried one object at a time first (each object along all its waypoints,
 //! in the order of the objects' last episodes, so a plan that moves objects back and forth
 //! becomes one carry per object); if that fails, episode by episode as the plan has them.
+//! Before any of these, where a movable obstacle lies across a target's straight way to its
+//! goal, the target is carried through it off centre (either end first), so that the obstacle
+//! swings aside as the target passes, and failing that the obstacle is carried off the way
+//! first (see [`through_obstacles_off_centre`] and [`obstacles_off_the_way`]).
 //!
 //! The new plan replaces the old one only when every target ends in its goal and it is an
 //! improvement ([`super::is_improvement`]). A robot that cannot carry (a disk pushing a box)
@@ -110,10 +114,14 @@ pub fn run(search: &mut Search, start: &RestState, actions: &mut Vec<EdgeStep>, 
     let direct = straight_to_goals(search, start, &dependency_order(search, start, &merged));
     let mut reversed = direct.clone();
     reversed.reverse();
+    // Where a movable obstacle lies across a target's straight path: through it off centre
+    // (either end first), else carried off the path first.
+    let [through_left, through_right] = [1.0, -1.0].map(|side| through_obstacles_off_centre(search, start, &direct, side));
+    let off_the_way = obstacles_off_the_way(search, start, &direct);
     let mut tried = 0u32;
     let mut orders: Vec<Vec<Episode>> = Vec::new();
-    for order in [direct.clone(), merged, episodes, reversed] {
-        if !orders.contains(&order) {
+    for order in [through_left, through_right, off_the_way, direct.clone(), merged, episodes, reversed] {
+        if !order.is_empty() && !orders.contains(&order) {
             orders.push(order);
         }
     }
@@ -139,15 +147,101 @@ fn straight_to_goals(search: &Search, start: &RestState, episodes: &[Episode]) -
     episodes
         .iter()
         .map(|e| match search.scene.objects[e.object].goal {
-            Some(goal) => {
-                let (from, to) = (start.objects[e.object], goal.center());
-                let n = ((to[0] - from.x).hypot(to[1] - from.y) / STRAIGHT_SPACING).ceil().max(1.0) as usize;
-                let waypoints = (1..=n).map(|k| k as f64 / n as f64).map(|f| [from.x + f * (to[0] - from.x), from.y + f * (to[1] - from.y)]).collect();
-                Episode { object: e.object, waypoints }
-            }
+            Some(goal) => Episode { object: e.object, waypoints: straight_waypoints([start.objects[e.object].x, start.objects[e.object].y], goal.center()) },
             None => e.clone(),
         })
         .collect()
+}
+
+/// The direct order with every movable obstacle that lies across a target's straight path to
+/// its goal carried off it first: straight across the path to the nearer side, by as little as
+/// clears it by `CLEARANCE`, keeping its centre inside the workspace. Empty when no obstacle is
+/// in the way.
+fn obstacles_off_the_way(search: &Search, start: &RestState, direct: &[Episode]) -> Vec<Episode> {
+    let margin = 0.03;
+    let paths: Vec<([f64; 2], [f64; 2])> = direct.iter().filter_map(|e| search.scene.objects[e.object].goal.map(|g| ([start.objects[e.object].x, start.objects[e.object].y], g.center()))).collect();
+    let mut out: Vec<Episode> = Vec::new();
+    for (j, object) in search.scene.objects.iter().enumerate() {
+        if object.goal.is_some() {
+            continue;
+        }
+        let o = start.objects[j];
+        // The first target path that the obstacle's footprint lies across.
+        let blocked = paths.iter().filter_map(|&(a, b)| across_path(o, object.properties.half_extents, a, b)).find(|x| x.2 > -CLEARANCE && x.1 < CLEARANCE);
+        let Some((_, lo, hi, _, n)) = blocked else { continue };
+        // The shift along the normal that puts the footprint clear of the path, the nearer way.
+        let shift = [CLEARANCE + margin - lo, -(CLEARANCE + margin + hi)].into_iter().min_by(|a, b| a.abs().total_cmp(&b.abs())).expect("two sides");
+        let to = [o.x + shift * n[0], o.y + shift * n[1]];
+        if !search.scene.workspace.contains_within(to[0], to[1], margin) {
+            continue;
+        }
+        out.push(Episode { object: j, waypoints: straight_waypoints([o.x, o.y], to) });
+    }
+    if out.is_empty() {
+        return out;
+    }
+    out.extend(direct.iter().filter(|e| search.scene.objects[e.object].goal.is_some()).cloned());
+    out
+}
+
+/// The straight line from `from` to `to` as waypoints at most `STRAIGHT_SPACING` apart
+/// (`to` last).
+fn straight_waypoints(from: [f64; 2], to: [f64; 2]) -> Vec<[f64; 2]> {
+    let n = ((to[0] - from[0]).hypot(to[1] - from[1]) / STRAIGHT_SPACING).ceil().max(1.0) as usize;
+    (1..=n).map(|k| k as f64 / n as f64).map(|f| [from[0] + f * (to[0] - from[0]), from[1] + f * (to[1] - from[1])]).collect()
+}
+
+/// The direct order with every target whose straight path crosses a movable obstacle sent
+/// through it off centre instead: to a point before the obstacle and one past it, both shifted
+/// across the path by half the obstacle's extent across it (`side` +1 or -1: which way), then to
+/// its goal. A target that hits a long obstacle near one end turns it aside as it passes
+/// (movable_wall: the wall swings into the pocket's side), where one that hits it square
+/// pushes it ahead. Empty when no target path crosses an obstacle.
+fn through_obstacles_off_centre(search: &Search, start: &RestState, direct: &[Episode], side: f64) -> Vec<Episode> {
+    let mut changed = false;
+    // The obstacles' own episodes are left out: the targets move them.
+    let out: Vec<Episode> = direct
+        .iter()
+        .filter(|e| search.scene.objects[e.object].goal.is_some())
+        .map(|e| {
+            let Some(goal) = search.scene.objects[e.object].goal else { return e.clone() };
+            let (a, b) = ([start.objects[e.object].x, start.objects[e.object].y], goal.center());
+            // The first obstacle across the path, by its footprint's extent along and across it.
+            let crossing = search.scene.objects.iter().enumerate().filter(|(j, o)| *j != e.object && o.goal.is_none()).filter_map(|(j, o)| across_path(start.objects[j], o.properties.half_extents, a, b)).filter(|x| x.2 > -CLEARANCE && x.1 < CLEARANCE).min_by(|x, y| x.0[0].total_cmp(&y.0[0]));
+            let Some(([first, last], lo, hi, u, n)) = crossing else { return e.clone() };
+            let shift = 0.5 * (lo + hi) + side * 0.25 * (hi - lo);
+            let at = |along: f64| [a[0] + along * u[0] + shift * n[0], a[1] + along * u[1] + shift * n[1]];
+            let vias = [at((first - CLEARANCE).max(0.0)), at(last + CLEARANCE)];
+            if vias.iter().any(|v| !search.scene.workspace.contains_within(v[0], v[1], 0.03)) {
+                return e.clone();
+            }
+            changed = true;
+            let mut waypoints = straight_waypoints(a, vias[0]);
+            waypoints.extend(straight_waypoints(vias[0], vias[1]));
+            waypoints.extend(straight_waypoints(vias[1], b));
+            Episode { object: e.object, waypoints }
+        })
+        .collect();
+    if changed { out } else { Vec::new() }
+}
+
+/// Where an object's footprint (pose `o`, half-extents `h`) lies relative to the path from `a`
+/// to `b`: its extent along the path ([first, last], m from `a`), its extent across it (lo, hi,
+/// m to the left), and the path's unit direction and left normal. `None` when it lies wholly
+/// before or after the path (more than `CLEARANCE`), or the path has no length.
+fn across_path(o: Pose2, h: [f64; 2], a: [f64; 2], b: [f64; 2]) -> Option<([f64; 2], f64, f64, [f64; 2], [f64; 2])> {
+    let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+    if len < 1e-9 {
+        return None;
+    }
+    let (u, n) = ([(b[0] - a[0]) / len, (b[1] - a[1]) / len], [-(b[1] - a[1]) / len, (b[0] - a[0]) / len]);
+    let corners = [[h[0], h[1]], [-h[0], h[1]], [h[0], -h[1]], [-h[0], -h[1]]].map(|c| o.rotate_out(c)).map(|c| [o.x + c[0] - a[0], o.y + c[1] - a[1]]);
+    let along = corners.map(|c| c[0] * u[0] + c[1] * u[1]);
+    let across = corners.map(|c| c[0] * n[0] + c[1] * n[1]);
+    let min = |v: [f64; 4]| v.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = |v: [f64; 4]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let (first, last) = (min(along), max(along));
+    (last > -CLEARANCE && first < len + CLEARANCE).then_some(([first, last], min(across), max(across), u, n))
 }
 
 /// How near an object's straight path to its goal another object may lie before one blocks the
@@ -522,6 +616,76 @@ mod tests {
             assert!((p[0] - from[0]).hypot(p[1] - from[1]) <= STRAIGHT_SPACING + 1e-12);
             from = *p;
         }
+    }
+
+    #[test]
+    fn an_obstacle_across_the_way_is_measured_along_and_across_the_path() {
+        // A bar 0.05 x 0.46 m standing across a path along +x, 1 m ahead, centred on it.
+        let bar = Pose2::new(1.0, 0.25, 0.0);
+        let ([first, last], lo, hi, u, n) = across_path(bar, [0.025, 0.23], [-0.3, 0.25], [1.35, 0.25]).unwrap();
+        assert!((first - 1.275).abs() < 1e-12 && (last - 1.325).abs() < 1e-12, "{first} {last}");
+        assert!((lo + 0.23).abs() < 1e-12 && (hi - 0.23).abs() < 1e-12, "{lo} {hi}");
+        assert_eq!((u, n), ([1.0, 0.0], [0.0, 1.0]));
+        // Turned a quarter turn it lies along the path, 0.05 m wide across it.
+        let turned = Pose2::new(1.0, 0.25, std::f64::consts::FRAC_PI_2);
+        let (_, lo, hi, _, _) = across_path(turned, [0.025, 0.23], [-0.3, 0.25], [1.35, 0.25]).unwrap();
+        assert!((lo + 0.025).abs() < 1e-9 && (hi - 0.025).abs() < 1e-9, "{lo} {hi}");
+        // Behind the start or past the end it is not on the way; a path of no length has no way.
+        assert!(across_path(Pose2::new(-1.0, 0.25, 0.0), [0.025, 0.23], [-0.3, 0.25], [1.35, 0.25]).is_none());
+        assert!(across_path(Pose2::new(2.0, 0.25, 0.0), [0.025, 0.23], [-0.3, 0.25], [1.35, 0.25]).is_none());
+        assert!(across_path(bar, [0.025, 0.23], [0.0, 0.0], [0.0, 0.0]).is_none());
+    }
+
+    #[test]
+    fn a_target_goes_through_a_movable_obstacle_off_centre_or_the_obstacle_goes_off_the_way() {
+        use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
+        use crate::physics::MujocoPropagator;
+        use crate::planner::{Guidance, PlannerParams};
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let loaded = crate::open_scene(&root.join("scenes/movable_wall.xml"), &Default::default()).unwrap();
+        let mut sim = MujocoPropagator::new(&loaded, Default::default());
+        let (mut generator, mut policy) = (SimpleGenerator::new(loaded.scene.robot.push_face), SimplePolicy);
+        let params = PlannerParams::default();
+        let stop = std::sync::atomic::AtomicBool::new(false);
+        let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
+        let search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
+        let start = search.tree.nodes[0].state.clone();
+        let (boxed, wall) = (0, 1);
+        // The search's plan moved the wall too: its episode is left out, the box moves it.
+        let plan = vec![Episode { object: wall, waypoints: vec![[1.05, 0.25]] }, Episode { object: boxed, waypoints: vec![[0.5, 0.3]] }];
+        let direct = straight_to_goals(&search, &start, &plan);
+        for side in [1.0, -1.0] {
+            let through = through_obstacles_off_centre(&search, &start, &direct, side);
+            assert_eq!(through.len(), 1, "{through:?}");
+            let w = &through[0].waypoints;
+            assert_eq!(*w.last().unwrap(), search.scene.objects[boxed].goal.unwrap().center());
+            // Before and past the wall (x 0.975..1.025) the box is a quarter of the wall's
+            // length (0.46 m) off its centre line, on the side asked for.
+            let near_wall: Vec<&[f64; 2]> = w.iter().filter(|p| (0.8..=1.2).contains(&p[0])).collect();
+            assert!(!near_wall.is_empty(), "{w:?}");
+            for p in near_wall {
+                assert!((p[1] - (0.25 + side * 0.115)).abs() < 1e-9, "{p:?}");
+            }
+            let mut from = [start.objects[boxed].x, start.objects[boxed].y];
+            for p in w {
+                assert!((p[0] - from[0]).hypot(p[1] - from[1]) <= STRAIGHT_SPACING + 1e-12);
+                from = *p;
+            }
+        }
+        // Off the way: the wall first, straight across the box's path to clear it by CLEARANCE
+        // (the nearer side; both are 0.41 m away, and the first is taken), then the box.
+        let off = off_the_way_objects(&obstacles_off_the_way(&search, &start, &direct));
+        assert_eq!(off, vec![wall, boxed]);
+        let moved = *obstacles_off_the_way(&search, &start, &direct)[0].waypoints.last().unwrap();
+        assert!((moved[0] - 1.0).abs() < 1e-9 && ((moved[1] - 0.25).abs() - (CLEARANCE + 0.03 + 0.23)).abs() < 1e-9, "{moved:?}");
+        // With no target in the order, nothing is in anyone's way.
+        let only_wall = [Episode { object: wall, waypoints: vec![[1.05, 0.25]] }];
+        assert!(through_obstacles_off_centre(&search, &start, &only_wall, 1.0).is_empty());
+        assert!(obstacles_off_the_way(&search, &start, &only_wall).is_empty());
+    }
+
+    fn off_the_way_objects(order: &[Episode]) -> Vec<usize> {
+        order.iter().map(|e| e.object).collect()
     }
 
     #[test]
