@@ -13,7 +13,7 @@
 
 mod common;
 
-use common::{repo, Out, TempDir};
+use common::{assert_bad_input, repo, Out, TempDir};
 use serde_json::Value;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -182,17 +182,6 @@ fn reference() -> &'static Reference {
         let summary = report(&[&file], &dir.join("report"));
         Reference { _dir: dir, file, raw, records, summary }
     })
-}
-
-/// Exit 2, nothing on stdout, exactly one line on stderr: an error line containing every needle.
-fn assert_bad_input(out: &Out, needles: &[&str], what: &str) {
-    assert_eq!(out.code, 2, "{what}: expected exit 2 (bad input): {out:?}");
-    let lines: Vec<&str> = out.stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(lines.len(), 1, "{what}: expected a one-line message on stderr: {out:?}");
-    assert!(lines[0].starts_with("nudge: error: "), "{what}: {out:?}");
-    for n in needles {
-        assert!(lines[0].contains(n), "{what}: stderr should mention {n:?}: {out:?}");
-    }
 }
 
 // ---------------------------------------------------------------------------------------------

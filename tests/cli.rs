@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{repo, Out, TempDir};
+use common::{assert_bad_input, repo, Out, TempDir};
 use serde_json::Value;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -15,17 +15,6 @@ use std::process::Command;
 /// Runs `nudge ARGS` in `dir`. Never a panic, never a signal.
 fn nudge(dir: &Path, args: &[&str]) -> Out {
     Out::from_output(Command::new(env!("CARGO_BIN_EXE_nudge")).args(args).current_dir(dir).output().expect("run nudge"), &args)
-}
-
-/// Exit 2 with exactly one line on stderr, an error line containing every needle.
-fn assert_bad_input(out: &Out, needles: &[&str], what: &str) {
-    assert_eq!(out.code, 2, "{what}: expected exit 2 (bad input): {out:?}");
-    let lines: Vec<&str> = out.stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(lines.len(), 1, "{what}: expected a one-line message on stderr: {out:?}");
-    assert!(lines[0].starts_with("nudge: error: "), "{what}: {out:?}");
-    for n in needles {
-        assert!(lines[0].contains(n), "{what}: stderr should mention {n:?}: {out:?}");
-    }
 }
 
 fn read_json(path: &Path) -> Value {

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{repo, Out, TempDir};
+use common::{assert_bad_input, repo, Out, TempDir};
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -15,17 +15,6 @@ fn bin() -> &'static str {
 
 fn nudge(dir: &Path, args: &[&str]) -> Out {
     Out::from_output(Command::new(bin()).args(args).current_dir(dir).output().expect("run nudge"), &args)
-}
-
-/// Exit 2 with exactly one line on stderr, an error line containing every needle.
-fn assert_bad_input(out: &Out, needles: &[&str], what: &str) {
-    assert_eq!(out.code, 2, "{what}: expected exit 2 (bad input): {out:?}");
-    let lines: Vec<&str> = out.stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(lines.len(), 1, "{what}: expected a one-line message on stderr: {out:?}");
-    assert!(lines[0].starts_with("nudge: error: "), "{what}: {out:?}");
-    for n in needles {
-        assert!(lines[0].contains(n), "{what}: stderr should mention {n:?}: {out:?}");
-    }
 }
 
 #[test]

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{repo, Out, TempDir};
+use common::{assert_bad_input, repo, Out, TempDir};
 use serde_json::Value;
 use sha2::{Digest, Sha256};
 use std::path::Path;
@@ -20,15 +20,6 @@ fn read_json(path: &Path) -> Value {
 
 fn sha256(path: &Path) -> String {
     Sha256::digest(std::fs::read(path).unwrap()).iter().map(|b| format!("{b:02x}")).collect()
-}
-
-fn assert_bad_input(out: &Out, needles: &[&str], what: &str) {
-    assert_eq!(out.code, 2, "{what}: expected exit 2: {out:?}");
-    let lines: Vec<&str> = out.stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(lines.len(), 1, "{what}: one line: {out:?}");
-    for n in needles {
-        assert!(lines[0].contains(n), "{what}: should mention {n:?}: {out:?}");
-    }
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! The planners' named parameters, with documented defaults (from the paper's configuration
-//! files, `shared/anchors.md`) and ranges. Settable from a TOML file and from flags.
+//! files) and ranges. Settable from a TOML file and from flags.
 
 use serde::{Deserialize, Serialize};
 

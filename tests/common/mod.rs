@@ -73,3 +73,15 @@ impl Out {
         out
     }
 }
+
+/// Exit 2 with exactly one line on stderr: an error line (`nudge: error: ...`) containing every
+/// needle. `what` names the case in the failure.
+pub fn assert_bad_input(out: &Out, needles: &[&str], what: &str) {
+    assert_eq!(out.code, 2, "{what}: expected exit 2 (bad input): {out:?}");
+    let lines: Vec<&str> = out.stderr.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "{what}: expected a one-line message on stderr: {out:?}");
+    assert!(lines[0].starts_with("nudge: error: "), "{what}: {out:?}");
+    for n in needles {
+        assert!(lines[0].contains(n), "{what}: stderr should mention {n:?}: {out:?}");
+    }
+}

@@ -30,7 +30,7 @@ COND_NAMES = ("desired_dx", "desired_dy", "desired_dyaw", "half_x", "half_y", "m
 POSE_NAMES = ("robot_x", "robot_y", "robot_cos_yaw", "robot_sin_yaw")
 DISPLACEMENT_NAMES = ("dx", "dy", "dyaw")
 
-# Action limits of the policy (the paper's control limits; see anchors.md).
+# Action limits of the policy (the paper's control limits).
 SPEED_MAX = 0.6
 VYAW_MAX = 1.4
 DURATION_MIN = 0.05

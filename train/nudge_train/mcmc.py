@@ -7,7 +7,7 @@ object frame (sampled like the policy's training goals) and an object from the d
 Sign conventions (all in the object frame, object at the origin):
 - the object is to move along g = (dx, dy); the chain starts `start_distance` (0.25 m) *behind*
   the object, at position -0.25 * g/|g|, so a push along +g runs through the object;
-- the start yaw is atan2(dy, dx) + yaw_offset.  The anchors give yaw_offset = pi/2 for the
+- the start yaw is atan2(dy, dx) + yaw_offset.  The paper's files give yaw_offset = pi/2 for the
   authors' robot frame; in nudge's robot frames the pushing side faces +x (the gripper's fingers
   point along +x, mjcf/robots/gripper.xml), where the "facing the push" offset is 0.  Rather than
   hard-code either, `yaw_offset="auto"` evaluates L at the start position for offsets

@@ -1,4 +1,4 @@
-"""Training profiles. `full` uses the paper's network sizes (anchors.md); `quick` is a CI smoke
+"""Training profiles. `full` uses the paper's network sizes; `quick` is a CI smoke
 test (tiny networks, few steps) that must run in well under a minute on 2 CPU cores."""
 
 from __future__ import annotations
