@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{repo, Out, TempDir};
+use common::{assert_bad_input, repo, Out, TempDir};
 use nudge::physics::{open_engine, Action, EngineKind, PhysicsOverrides, PropagationSettings};
 use serde_json::Value;
 use std::path::Path;
@@ -12,15 +12,6 @@ use std::process::Command;
 
 fn nudge(dir: &Path, args: &[&str]) -> Out {
     Out::from_output(Command::new(env!("CARGO_BIN_EXE_nudge")).args(args).current_dir(dir).output().expect("run nudge"), &args)
-}
-
-fn assert_bad_input(out: &Out, needles: &[&str], what: &str) {
-    assert_eq!(out.code, 2, "{what}: expected exit 2: {out:?}");
-    let lines: Vec<&str> = out.stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(lines.len(), 1, "{what}: expected one line on stderr: {out:?}");
-    for n in needles {
-        assert!(lines[0].contains(n), "{what}: stderr should mention {n:?}: {out:?}");
-    }
 }
 
 fn read_json(path: &Path) -> Value {
