@@ -225,3 +225,114 @@ fn a_third_party_client_applying_the_documented_override_fields_replays_to_1e_9(
     let plain = replay_like_a_third_party("scenes/push_one.xml", &loaded.scene.start_qpos, &chain, |_| {});
     assert!(plain > 1e-6, "the overrides changed nothing ({plain:e})");
 }
+
+// ---------------------------------------------------------------------------------------------
+// Island sleeping (`--sleep on`, `mjENBL_SLEEP`)
+
+const CLUTTER: &str = "scenes/clutter/clutter_08.xml";
+
+fn sleeping() -> PhysicsOverrides {
+    PhysicsOverrides { sleep: Some(true), ..Default::default() }
+}
+
+/// Pushes through the target and the first clutter boxes, then away from them, so that some
+/// boxes fall asleep while others are pushed.
+const CLUTTER_CHAIN: [([f64; 3], f64); 5] = [([0.4, 0.0, 0.0], 1.2), ([0.3, 0.1, 0.0], 0.6), ([0.0, 0.3, 0.5], 0.5), ([-0.3, -0.2, 0.0], 0.8), ([0.4, 0.0, -0.4], 0.6)];
+
+/// The number of sleeping trees in a saved state (its last `ntree` entries are `tree_asleep`).
+fn asleep(state: &nudge::physics::RestState, ntree: usize) -> usize {
+    state.integration[state.integration.len() - ntree..].iter().filter(|&&t| t >= 0.0).count()
+}
+
+/// MuJoCo's kinematic trees: the robot's and one per free object.
+fn ntree(loaded: &nudge::scene::LoadedScene) -> usize {
+    1 + loaded.scene.objects.len()
+}
+
+#[test]
+fn with_sleep_restores_are_bit_exact_whatever_the_mjdata_ran_in_between() {
+    let loaded = open_with(CLUTTER, &sleeping());
+    let mut sim = MujocoPropagator::new(&loaded, PropagationSettings::default());
+    assert!(sim.sleeps());
+    let start = sim.start_state(&loaded.scene.start_qpos);
+    // Walk the chain; every state along it is restored and propagated again below.
+    let mut states = vec![start.clone()];
+    for &(ctrl, duration) in &CLUTTER_CHAIN {
+        let p = sim.propagate(states.last().unwrap(), &Action::from_duration(ctrl, duration, sim.timestep()));
+        states.push(p.outcome.expect("valid action"));
+    }
+    assert!(states.iter().skip(1).any(|s| asleep(s, ntree(&loaded)) > 0), "no box ever fell asleep: the test would prove nothing");
+    let probe = Action::from_duration([0.2, -0.1, 0.2], 0.4, sim.timestep());
+    for (i, s) in states.iter().enumerate() {
+        let a = sim.propagate(s, &probe);
+        // Something else in between, from another state, so the MjData holds other bodies' frames.
+        let _ = sim.propagate(&states[(i + 2) % states.len()], &Action::from_duration([-0.3, 0.2, 0.0], 0.3, sim.timestep()));
+        let b = sim.propagate(s, &probe);
+        let mut fresh = MujocoPropagator::new(&loaded, PropagationSettings::default());
+        let c = fresh.propagate(s, &probe);
+        assert_eq!((a.push_steps, a.settle_steps), (b.push_steps, b.settle_steps), "state {i}");
+        assert_eq!((a.push_steps, a.settle_steps), (c.push_steps, c.settle_steps), "state {i}");
+        let (ea, eb, ec) = (a.outcome.expect("valid"), b.outcome.expect("valid"), c.outcome.expect("valid"));
+        assert_eq!(ea.integration, eb.integration, "state {i}: restore after other work differs");
+        assert_eq!(ea.integration, ec.integration, "state {i}: a fresh MjData differs");
+    }
+}
+
+/// As `propagate_chain`, under `overrides`, propagating an unrelated action from the start
+/// between any two actions of the chain (so every restore follows other work).
+fn propagate_chain_interrupted(loaded: &nudge::scene::LoadedScene, actions: &[([f64; 3], f64)]) -> (Vec<([f64; 3], u32, u32, Vec<f64>)>, usize) {
+    let mut sim = MujocoPropagator::new(loaded, PropagationSettings::default());
+    let start = sim.start_state(&loaded.scene.start_qpos);
+    let mut state = start.clone();
+    let mut out = Vec::new();
+    let mut most_asleep = 0;
+    for &(ctrl, duration) in actions {
+        let p = sim.propagate(&state, &Action::from_duration(ctrl, duration, sim.timestep()));
+        let end = p.outcome.expect("valid action");
+        out.push((ctrl, p.push_steps, p.settle_steps, end.qpos.clone()));
+        if sim.sleeps() {
+            most_asleep = most_asleep.max(asleep(&end, ntree(loaded)));
+        }
+        state = end;
+        let _ = sim.propagate(&start, &Action::from_duration([0.1, 0.3, -0.5], 0.3, sim.timestep()));
+    }
+    (out, most_asleep)
+}
+
+#[test]
+fn a_sleeping_plan_replays_exactly_in_a_client_that_sets_the_sleep_flag_and_not_without_it() {
+    use mujoco_rs::mujoco_c as ffi;
+    let loaded = open_with(CLUTTER, &sleeping());
+    let (chain, most_asleep) = propagate_chain_interrupted(&loaded, &CLUTTER_CHAIN);
+    assert!(most_asleep > 0, "no box fell asleep");
+    let with_flag = |m: &mut ffi::mjModel| m.opt.enableflags |= ffi::mjtEnableBit::mjENBL_SLEEP as i32;
+    let dev = replay_like_a_third_party(CLUTTER, &loaded.scene.start_qpos, &chain, with_flag);
+    assert_eq!(dev, 0.0, "a client that sets mjENBL_SLEEP (the plan's physics_overrides) replays the sleeping plan bit for bit");
+    // Replayed without sleeping, the same actions end elsewhere: replay reports the deviation.
+    let without = replay_like_a_third_party(CLUTTER, &loaded.scene.start_qpos, &chain, |_| {});
+    assert!(without > 1e-9, "sleeping changed nothing ({without:e}): the setting would not need recording");
+}
+
+#[test]
+fn without_sleep_the_clutter_scenes_replay_exactly_too() {
+    let loaded = open(CLUTTER);
+    let (chain, _) = propagate_chain_interrupted(&loaded, &CLUTTER_CHAIN);
+    assert_eq!(replay_like_a_third_party(CLUTTER, &loaded.scene.start_qpos, &chain, |_| {}), 0.0);
+}
+
+#[test]
+fn sleep_off_overrides_a_scene_that_enables_it() {
+    // A scene may enable sleeping itself (MuJoCo's <flag sleep="enable"/>); --sleep off wins.
+    let text = std::fs::read_to_string(CLUTTER).unwrap().replace("<worldbody>", "<option><flag sleep=\"enable\"/></option>\n  <worldbody>");
+    let dir = std::env::temp_dir().join(format!("nudge-sleep-scene-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("scenes/clutter")).unwrap();
+    let _ = std::fs::remove_dir_all(dir.join("mjcf"));
+    std::os::unix::fs::symlink(std::fs::canonicalize("mjcf").unwrap(), dir.join("mjcf")).unwrap();
+    let path = dir.join("scenes/clutter/sleepy.xml");
+    std::fs::write(&path, text).unwrap();
+    let own = nudge::open_scene(&path, &PhysicsOverrides::default()).expect("loads");
+    assert!(MujocoPropagator::new(&own, PropagationSettings::default()).sleeps(), "the scene's own flag");
+    let off = nudge::open_scene(&path, &PhysicsOverrides { sleep: Some(false), ..Default::default() }).expect("loads");
+    assert!(!MujocoPropagator::new(&off, PropagationSettings::default()).sleeps(), "--sleep off");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -40,6 +40,14 @@ pub struct PhysicsArgs {
     /// Contact solimp of every geom: DMIN,DMAX,WIDTH,MIDPOINT,POWER.
     #[arg(long, value_name = "A,B,C,D,E")]
     pub solimp: Option<String>,
+    /// MuJoCo's island sleeping: on or off (default: the scene's own, off unless it sets
+    /// `<flag sleep="enable"/>`). Bodies at rest stop being simulated until something touches
+    /// them: faster in clutter, slightly different outcomes; recorded in plans.
+    #[arg(long, value_name = "on|off")]
+    pub sleep: Option<String>,
+    /// Velocity below which a body may fall asleep (opt.sleep_tolerance; MuJoCo's default 1e-3).
+    #[arg(long)]
+    pub sleep_tolerance: Option<f64>,
     /// Rest threshold: the scene is at rest when every |qvel| is below this.
     #[arg(long, default_value_t = PropagationSettings::default().rest_velocity)]
     pub rest_velocity: f64,
@@ -67,6 +75,8 @@ impl PhysicsArgs {
             object_friction,
             solref: self.solref.as_deref().map(|s| parse_numbers::<2>("solref", s)).transpose()?,
             solimp: self.solimp.as_deref().map(|s| parse_numbers::<5>("solimp", s)).transpose()?,
+            sleep: self.sleep.as_deref().map(parse_on_off).transpose()?,
+            sleep_tolerance: self.sleep_tolerance,
         };
         o.validate()?;
         Ok(o)
@@ -80,6 +90,15 @@ impl PhysicsArgs {
             return Err(nudge::Error::Usage(format!("--t-max must be in (0, 600] seconds, got {}", self.t_max)));
         }
         Ok(PropagationSettings { rest_velocity: self.rest_velocity, t_max: self.t_max })
+    }
+}
+
+/// `on` or `off` of `--sleep`.
+fn parse_on_off(text: &str) -> Result<bool, nudge::Error> {
+    match text {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        _ => Err(nudge::Error::Usage(format!("--sleep {text}: expected on or off"))),
     }
 }
 

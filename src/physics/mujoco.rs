@@ -8,6 +8,15 @@ use mujoco_rs::prelude::{MjData, MjModel};
 use std::sync::Arc;
 
 const STATE_SPEC: u32 = ffi::mjtState::mjSTATE_INTEGRATION as u32;
+/// `tree_asleep` of a fully awake tree: -(1 + mjMINAWAKE), as `mj_resetData` sets it.
+const TREE_AWAKE: i32 = -(1 + ffi::mjMINAWAKE as i32);
+
+extern "C" {
+    /// MuJoCo's own update of the sleep arrays (`tree_awake`, `body_awake`, the awake index
+    /// lists and their counts) from `tree_asleep`. libmujoco 3.17.0 exports it, but its headers
+    /// do not declare it, so neither does mujoco-rs; `mj_resetData` and every wake call it.
+    fn mj_updateSleep(m: *const ffi::mjModel, d: *mut ffi::mjData);
+}
 const WARNING_NAMES: [&str; 7] = ["inertia", "contactfull", "cnstrfull", "badqpos", "badqvel", "badqacc", "badctrl"];
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -30,7 +39,11 @@ pub struct MujocoPropagator {
     roles: Vec<GeomRole>,
     settings: PropagationSettings,
     settle_limit: u32,
+    /// `mj_stateSize(mjSTATE_INTEGRATION)`; a saved state has `ntree` more entries when the
+    /// model sleeps (below).
     state_size: usize,
+    /// Island sleeping is on (`mjENBL_SLEEP`): the saved state then carries `tree_asleep`.
+    sleep: bool,
     /// Bodies checked against the workspace each step: (body id, label).
     tracked_bodies: Vec<(usize, String)>,
     pub counters: StepCounters,
@@ -55,6 +68,7 @@ impl MujocoPropagator {
         }
         // SAFETY: a valid model.
         let state_size = unsafe { ffi::mj_stateSize(model.ffi(), STATE_SPEC as i32) } as usize;
+        let sleep = model.ffi().opt.enableflags & ffi::mjtEnableBit::mjENBL_SLEEP as i32 != 0;
         let timestep = model.ffi().opt.timestep;
         let settle_limit = (settings.t_max / timestep).round().max(1.0) as u32;
         let mut tracked_bodies = vec![(scene.robot.body, "the robot".to_string())];
@@ -66,6 +80,7 @@ impl MujocoPropagator {
             settings,
             settle_limit,
             state_size,
+            sleep,
             tracked_bodies,
             counters: StepCounters::default(),
         }
@@ -116,22 +131,85 @@ impl MujocoPropagator {
         unsafe { std::slice::from_raw_parts(d.qvel, self.scene.nv) }
     }
 
-    /// Captures the current integration state and poses.
+    /// Whether island sleeping is on for this model (`mjENBL_SLEEP`).
+    pub fn sleeps(&self) -> bool {
+        self.sleep
+    }
+
+    fn ntree(&self) -> usize {
+        self.data.model().ffi().ntree as usize
+    }
+
+    fn saved_size(&self) -> usize {
+        self.state_size + if self.sleep { self.ntree() } else { 0 }
+    }
+
+    /// Captures the current integration state and poses. With sleeping on, the state also
+    /// carries `tree_asleep` (MuJoCo's sleep state, which `mjSTATE_INTEGRATION` leaves out;
+    /// small integers, exact as f64).
     pub fn capture(&mut self) -> RestState {
-        let mut integration = vec![0.0; self.state_size];
+        let mut integration = vec![0.0; self.saved_size()];
+        let (n, ntree, sleep) = (self.state_size, self.ntree(), self.sleep);
         let (m, d) = self.raw();
-        // SAFETY: the buffer has mj_stateSize entries.
-        unsafe { ffi::mj_getState(m, d, integration.as_mut_ptr(), STATE_SPEC as i32) };
+        // SAFETY: the buffer has mj_stateSize entries, then ntree more when sleeping.
+        unsafe {
+            ffi::mj_getState(m, d, integration.as_mut_ptr(), STATE_SPEC as i32);
+            if sleep {
+                for (k, v) in integration[n..].iter_mut().enumerate().take(ntree) {
+                    *v = *(*d).tree_asleep.add(k) as f64;
+                }
+            }
+        }
         let qpos = self.qpos().to_vec();
         RestState { robot: self.scene.robot_pose(&qpos), objects: self.scene.object_poses(&qpos), integration, qpos }
     }
 
-    /// Restores a saved integration state (bit exact).
+    /// Restores a saved state, bit exact: the next steps are those that followed the state
+    /// when it was captured, whatever this `MjData` computed in between.
+    ///
+    /// With sleeping on, that takes more than `mj_setState`. MuJoCo keeps a sleeping body's
+    /// positions, geom frames and inertia from the last step it was awake and compares them
+    /// with its qpos to notice that it was moved; here they come from whatever state this
+    /// `MjData` held before. So the state is first set with every tree awake and `mj_forward`
+    /// recomputes all of them from the restored qpos, then the saved `tree_asleep` goes back
+    /// and `mj_updateSleep` rebuilds the awake lists from it.
     pub fn restore(&mut self, state: &RestState) {
-        assert_eq!(state.integration.len(), self.state_size, "state from another model");
+        self.restore_awake(state);
+        if self.sleep {
+            let (n, ntree) = (self.state_size, self.ntree());
+            let (m, d) = self.raw();
+            // SAFETY: the saved state has ntree entries after the integration state; tree_asleep
+            // has ntree entries.
+            unsafe {
+                for k in 0..ntree {
+                    *(*d).tree_asleep.add(k) = state.integration[n + k] as i32;
+                }
+                mj_updateSleep(m, d);
+            }
+        }
+    }
+
+    /// Restores the integration state with every tree awake and, when the model sleeps, every
+    /// derived quantity recomputed (`mj_forward`): for static queries, which must see every
+    /// body's contacts, and as the first half of [`Self::restore`].
+    fn restore_awake(&mut self, state: &RestState) {
+        assert_eq!(state.integration.len(), self.saved_size(), "state from another model");
+        let (ntree, sleep) = (self.ntree(), self.sleep);
         let (m, d) = self.raw();
-        // SAFETY: the buffer has mj_stateSize entries for this model.
-        unsafe { ffi::mj_setState(m, d, state.integration.as_ptr(), STATE_SPEC as i32) };
+        // SAFETY: the buffer has at least mj_stateSize entries for this model; tree_asleep has
+        // ntree entries.
+        unsafe {
+            ffi::mj_setState(m, d, state.integration.as_ptr(), STATE_SPEC as i32);
+            if sleep {
+                for k in 0..ntree {
+                    *(*d).tree_asleep.add(k) = TREE_AWAKE;
+                }
+                mj_updateSleep(m, d);
+                ffi::mj_forward(m, d);
+                // mj_forward reads the state but may leave warm-start data behind: set it again.
+                ffi::mj_setState(m, d, state.integration.as_ptr(), STATE_SPEC as i32);
+            }
+        }
     }
 
     /// Open-loop re-simulation (replay): `push_steps` steps with `ctrl`, then `settle_steps`
@@ -201,7 +279,8 @@ impl MujocoPropagator {
 
     /// The (object, obstacle) pairs in contact at `state` (a static query: restore, `mj_forward`).
     pub fn object_obstacle_contacts(&mut self, state: &RestState) -> Vec<(String, String)> {
-        self.restore(state);
+        // Every body awake: a sleeping object's contacts with a static obstacle are not computed.
+        self.restore_awake(state);
         let (m, d) = self.raw();
         // SAFETY: valid model/data pair.
         unsafe { ffi::mj_forward(m, d) };

@@ -16,6 +16,8 @@
 //! | `object_friction` | `geom_friction[0]` of each named object's geoms |
 //! | `solref` | `geom_solref` of every geom |
 //! | `solimp` | `geom_solimp` of every geom |
+//! | `sleep` | the `mjENBL_SLEEP` bit of `opt.enableflags` (island sleeping, on or off) |
+//! | `sleep_tolerance` | `opt.sleep_tolerance` |
 
 use crate::scene::Scene;
 use mujoco_rs::mujoco_c as ffi;
@@ -58,6 +60,12 @@ pub struct PhysicsOverrides {
     pub solref: Option<[f64; 2]>,
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub solimp: Option<[f64; 5]>,
+    /// MuJoCo's island sleeping (`mjENBL_SLEEP`): `true` turns it on, `false` off (also in a
+    /// scene that enables it with `<flag sleep="enable"/>`).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub sleep: Option<bool>,
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub sleep_tolerance: Option<f64>,
 }
 
 fn invalid(flag: &'static str, message: impl Into<String>) -> OverrideError {
@@ -110,7 +118,7 @@ impl PhysicsOverrides {
         let mut flags: Vec<String> = Vec::new();
         let o = self;
         let numbers = |v: &[f64]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
-        let optional: [(&str, Option<String>); 10] = [
+        let optional: [(&str, Option<String>); 12] = [
             ("cone", o.cone.clone()),
             ("impratio", o.impratio.map(|v| v.to_string())),
             ("noslip-iterations", o.noslip_iterations.map(|v| v.to_string())),
@@ -121,6 +129,8 @@ impl PhysicsOverrides {
             ("rolling-friction", o.rolling_friction.map(|v| v.to_string())),
             ("solref", o.solref.map(|v| numbers(&v))),
             ("solimp", o.solimp.map(|v| numbers(&v))),
+            ("sleep", o.sleep.map(|on| if on { "on" } else { "off" }.to_string())),
+            ("sleep-tolerance", o.sleep_tolerance.map(|v| v.to_string())),
         ];
         for (flag, value) in optional {
             if let Some(v) = value {
@@ -191,6 +201,9 @@ impl PhysicsOverrides {
                 return Err(invalid("solimp", "must be DMIN,DMAX,WIDTH,MIDPOINT,POWER with 0<dmin,dmax<1, width>0, 0<=midpoint<=1, power>=1"));
             }
         }
+        if let Some(x) = self.sleep_tolerance {
+            positive("sleep-tolerance", x)?;
+        }
         Ok(())
     }
 
@@ -221,6 +234,13 @@ impl PhysicsOverrides {
         }
         if let Some(i) = &self.integrator {
             m.opt.integrator = integrator_code(i)?;
+        }
+        if let Some(on) = self.sleep {
+            let bit = ffi::mjtEnableBit::mjENBL_SLEEP as i32;
+            m.opt.enableflags = if on { m.opt.enableflags | bit } else { m.opt.enableflags & !bit };
+        }
+        if let Some(x) = self.sleep_tolerance {
+            m.opt.sleep_tolerance = x;
         }
         let contact_geoms: Vec<usize> = scene.floors.iter().copied().chain(scene.objects.iter().flat_map(|o| o.geoms.iter().copied())).collect();
         unsafe {
@@ -298,9 +318,20 @@ mod tests {
             PhysicsOverrides { integrator: Some("leapfrog".into()), ..Default::default() },
             PhysicsOverrides { solref: Some([0.02, -1.0]), ..Default::default() },
             PhysicsOverrides { solimp: Some([0.9, 0.95, 0.001, 0.5, 0.5]), ..Default::default() },
+            PhysicsOverrides { sleep_tolerance: Some(0.0), ..Default::default() },
+            PhysicsOverrides { sleep_tolerance: Some(f64::NAN), ..Default::default() },
         ] {
             assert!(bad.validate().is_err(), "{bad:?}");
         }
+    }
+
+    #[test]
+    fn sleep_is_a_flag_and_a_key() {
+        let o = PhysicsOverrides { sleep: Some(true), sleep_tolerance: Some(0.0005), ..Default::default() };
+        assert!(o.validate().is_ok());
+        assert_eq!(o.flags(), vec!["--sleep on".to_string(), "--sleep-tolerance 0.0005".to_string()]);
+        assert_eq!(serde_json::to_string(&o).unwrap(), r#"{"sleep":true,"sleep_tolerance":0.0005}"#);
+        assert_eq!(PhysicsOverrides { sleep: Some(false), ..Default::default() }.flags(), vec!["--sleep off".to_string()]);
     }
 
     #[test]
