@@ -78,8 +78,8 @@ def scene_xml(seed, count, boxes):
     sx, sy = (WORKSPACE[1] - WORKSPACE[0]) / 2, (WORKSPACE[3] - WORKSPACE[2]) / 2
     lines = [
         f"<!-- {name}: one target box among {count} movable clutter boxes, pushed from (0.3, 0) into the",
-        f"     goal disc at (1.45, 0). Written by scripts/make_clutter_scenes.py --seed {seed} (edit the",
-        "     script, not this file); scenes/README.md, \"The clutter family\". nudge scene v1. -->",
+        f"     goal disc at (1.45, 0). Written by scripts/make_clutter_scenes.py with seed {seed} (edit",
+        "     the script, not this file); scenes/README.md, \"The clutter family\". nudge scene v1. -->",
         f"<mujoco model=\"{name}\">",
         "  <include file=\"../../mjcf/table.xml\"/>",
         "  <worldbody>",

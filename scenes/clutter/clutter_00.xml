@@ -1,6 +1,6 @@
 <!-- clutter_00: one target box among 0 movable clutter boxes, pushed from (0.3, 0) into the
-     goal disc at (1.45, 0). Written by scripts/make_clutter_scenes.py --seed 1 (edit the
-     script, not this file); scenes/README.md, "The clutter family". nudge scene v1. -->
+     goal disc at (1.45, 0). Written by scripts/make_clutter_scenes.py with seed 1 (edit
+     the script, not this file); scenes/README.md, "The clutter family". nudge scene v1. -->
 <mujoco model="clutter_00">
   <include file="../../mjcf/table.xml"/>
   <worldbody>
