@@ -200,6 +200,31 @@ fn simulate_writes_a_complete_plan_and_replay_reproduces_it() {
 }
 
 #[test]
+fn a_plan_made_with_sleep_records_it_replays_exactly_and_is_flagged_without_it() {
+    let t = TempDir::with_scenes("sleep-replay");
+    // Through the target and the first boxes, then away from them: some boxes fall asleep.
+    let actions = ["0.4,0,0,1.2", "0.3,0.1,0,0.6", "0,0.3,0.5,0.5", "-0.3,-0.2,0,0.8", "0.4,0,-0.4,0.6"];
+    let made = simulate(t.path(), "scenes/clutter/clutter_08.xml", &actions, "plan.json", &["--sleep", "on"]);
+    assert_eq!(made.code, 0, "{made:?}");
+    let mut plan: Value = serde_json::from_str(&std::fs::read_to_string(t.join("plan.json")).unwrap()).unwrap();
+    assert_eq!(plan["physics_overrides"]["sleep"], Value::Bool(true), "the plan records the setting: {}", plan["physics_overrides"]);
+    let json = nudge(t.path(), &["replay", "plan.json", "--allow-unsolved", "--json"]);
+    let report: Value = serde_json::from_str(&json.stdout).unwrap_or_else(|e| panic!("replay --json: {e}: {json:?}"));
+    assert_eq!(num(&report["max_qpos_deviation"]), 0.0, "replay re-applies sleeping: {report}");
+    // The same plan without the setting: the replay runs other physics and says so.
+    plan["physics_overrides"].as_object_mut().unwrap().remove("sleep");
+    std::fs::write(t.join("awake.json"), serde_json::to_string_pretty(&plan).unwrap()).unwrap();
+    let awake = nudge(t.path(), &["replay", "awake.json", "--allow-unsolved"]);
+    assert_eq!(awake.code, 1, "{awake:?}");
+    assert!(awake.stderr.contains("awake.json") && awake.stderr.contains("does not reproduce"), "{awake:?}");
+    // An engine without MuJoCo's sleeping refuses the flag.
+    let rapier = simulate(t.path(), "scenes/clutter/clutter_08.xml", &actions[..1], "r.json", &["--sleep", "on", "--engine", "rapier"]);
+    assert_bad_input(&rapier, &["--sleep on", "rapier"], "--sleep on with rapier");
+    let typo = simulate(t.path(), "scenes/clutter/clutter_08.xml", &actions[..1], "x.json", &["--sleep", "yes"]);
+    assert_bad_input(&typo, &["--sleep yes", "on or off"], "--sleep yes");
+}
+
+#[test]
 fn replay_refuses_a_plan_whose_scene_file_changed() {
     let t = TempDir::with_scenes("sha");
     assert_eq!(simulate(t.path(), PUSH_ONE, &["0.3,0,0,1"], "plan.json", &[]).code, 0);
