@@ -22,7 +22,7 @@ _INTEGRATOR = {
     "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT,
     "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
 }
-_KEYS = {"cone", "impratio", "noslip_iterations", "timestep", "integrator", "condim", "torsional_friction", "rolling_friction", "object_friction", "solref", "solimp"}
+_KEYS = {"cone", "impratio", "noslip_iterations", "timestep", "integrator", "condim", "torsional_friction", "rolling_friction", "object_friction", "solref", "solimp", "sleep", "sleep_tolerance"}
 
 
 def object_bodies(model: mujoco.MjModel) -> Dict[str, int]:
@@ -84,6 +84,11 @@ def apply_overrides(model: mujoco.MjModel, plan: Plan) -> mujoco.MjModel:
         model.geom_solref[:] = o["solref"]
     if "solimp" in o:
         model.geom_solimp[:] = o["solimp"]
+    if "sleep" in o:
+        bit = int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+        model.opt.enableflags = (model.opt.enableflags | bit) if o["sleep"] else (model.opt.enableflags & ~bit)
+    if "sleep_tolerance" in o:
+        model.opt.sleep_tolerance = o["sleep_tolerance"]
     return model
 
 

@@ -14,7 +14,7 @@ OVERRIDES = [
     "--cone", "elliptic", "--impratio", "2", "--noslip-iterations", "3", "--timestep", "0.001",
     "--integrator", "implicitfast", "--condim", "4", "--torsional-friction", "0.02",
     "--rolling-friction", "0.001", "--object-friction", "box=0.3", "--solref", "0.01,1",
-    "--solimp", "0.9,0.95,0.001,0.5,2",
+    "--solimp", "0.9,0.95,0.001,0.5,2", "--sleep", "on", "--sleep-tolerance", "0.002",
 ]
 PUSHES = ["--action", "0.3,0,0,1", "--action", "0.2,0.1,0.3,0.6"]
 
@@ -36,7 +36,7 @@ def test_plans_of_nudge_replay_to_zero_deviation(work):
 
 def test_every_physics_override_is_applied_as_nudge_applies_it(work):
     plan = simulate(work, "overrides.json", *OVERRIDES)
-    assert len(plan.physics_overrides) == 11, plan.physics_overrides
+    assert len(plan.physics_overrides) == 13, plan.physics_overrides
     model = nudge.load_model(plan)
     assert model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
     assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
@@ -44,10 +44,23 @@ def test_every_physics_override_is_applied_as_nudge_applies_it(work):
     box = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "box")
     box_geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == box]
     assert all(model.geom_friction[g, 0] == 0.3 for g in box_geoms)
+    assert model.opt.enableflags & int(mujoco.mjtEnableBit.mjENBL_SLEEP) and model.opt.sleep_tolerance == 0.002
     assert nudge.replay(plan, model).deviations == [0.0, 0.0]
     # Without the overrides, the same actions end elsewhere: they matter, and were applied.
     bare = mujoco.MjModel.from_xml_path(str(plan.scene_path()))
     assert max(nudge.replay(plan, bare).deviations) > 1e-6
+
+
+def test_a_plan_made_with_sleeping_replays_to_zero_only_with_it(work):
+    # Through the target and the first clutter boxes, then away: some boxes fall asleep.
+    pushes = ["0.4,0,0,1.2", "0.3,0.1,0,0.6", "0,0.3,0.5,0.5", "-0.3,-0.2,0,0.8", "0.4,0,-0.4,0.6"]
+    flags = [x for p in pushes for x in ("--action", p)]
+    run_nudge(work, "simulate", "scenes/clutter/clutter_08.xml", *flags, "--sleep", "on", "--out", "sleep.json")
+    plan = nudge.load_plan(work / "sleep.json")
+    assert plan.physics_overrides == {"sleep": True}
+    assert nudge.replay(plan).deviations == [0.0] * len(pushes)
+    bare = mujoco.MjModel.from_xml_path(str(plan.scene_path()))
+    assert max(nudge.replay(plan, bare).deviations) > 1e-9
 
 
 def test_a_tampered_action_shows_at_its_index(work):
