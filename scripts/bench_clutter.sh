@@ -3,7 +3,8 @@
 # scenes/clutter/clutter_NN.xml (one target among NN movable boxes), with MuJoCo's island
 # sleeping off (the default) and on (--sleep on), side by side in one run:
 #   1. `nudge bench-physics --compare-sleep`: steps per second inside `propagate`, the same random
-#      actions with sleeping off and on, alternating round by round (results/clutter/physics.jsonl);
+#      actions with sleeping off and on, alternating round by round (results/clutter/physics.jsonl,
+#      and for the six study scenes results/clutter/physics_study_scenes.jsonl);
 #   2. `nudge bench run` of the same trials (the same seeds) with sleeping off and on, the two runs
 #      at the same time with one worker each, so machine load falls on both alike
 #      (results/clutter/<variant>.jsonl), shortcutting off (the search's own plan length);
@@ -30,6 +31,8 @@ rm -rf results/clutter
 mkdir -p results/clutter
 printf 'cores %s, load before: %s\n' "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)"
 "$nudge" bench-physics "${scenes[@]}" --compare-sleep --actions 100 --rounds 2 --json > results/clutter/physics.jsonl
+"$nudge" bench-physics scenes/slalom.xml scenes/slalom_slippery.xml scenes/long_slalom.xml scenes/dual_slalom.xml \
+    scenes/abc.xml scenes/movable_wall.xml --compare-sleep --actions 100 --rounds 2 --json > results/clutter/physics_study_scenes.jsonl
 run() {
     local name="$1"; shift
     "$nudge" bench run --scenes "${scenes[@]}" --configs "$configs" --trials "$trials" \

@@ -1,5 +1,5 @@
 """The tables of scripts/bench_clutter.sh from its records in results/clutter/: physics.jsonl
-(`nudge bench-physics --compare-sleep`) and <variant>.jsonl (`nudge bench run`; `default` is
+and physics_study_scenes.jsonl (`nudge bench-physics --compare-sleep`) and <variant>.jsonl (`nudge bench run`; `default` is
 sleeping off, `sleep` is --sleep on).
 
     python3 scripts/clutter_summary.py [FOLDER]
@@ -33,6 +33,15 @@ if phys:
     for n, by in sorted(phys.items()):
         off, on = by["off"], by["on"]
         print(f"| {n} | {off['mean_steps_per_action']:.0f} | {on['mean_steps_per_action']:.0f} | {off['propagate_steps_per_s']:,.0f} | {on['propagate_steps_per_s']:,.0f} | **{on['propagate_steps_per_s'] / off['propagate_steps_per_s']:.2f}x** |")
+    print()
+
+
+study = read("physics_study_scenes")
+if study:
+    print("| study scene | steps / action, sleep off | on | propagate steps/s, sleep off | on | on / off |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for off, on in zip(study[::2], study[1::2]):
+        print(f"| {pathlib.Path(off['scene']).stem} | {off['mean_steps_per_action']:.0f} | {on['mean_steps_per_action']:.0f} | {off['propagate_steps_per_s']:,.0f} | {on['propagate_steps_per_s']:,.0f} | **{on['propagate_steps_per_s'] / off['propagate_steps_per_s']:.2f}x** |")
     print()
 
 
