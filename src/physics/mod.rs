@@ -52,7 +52,8 @@ impl Action {
 #[derive(Clone, Debug, PartialEq)]
 pub struct RestState {
     /// The engine's own full state, opaque outside it; restores are bit exact. MuJoCo:
-    /// `mjSTATE_INTEGRATION` (qpos, qvel, act, warmstart, ctrl, time, ...). Rapier: the
+    /// `mjSTATE_INTEGRATION` (qpos, qvel, act, warmstart, ctrl, time, ...), then `tree_asleep`
+    /// when island sleeping is on. Rapier: the
     /// serialised rigid bodies, colliders, joints, broad and narrow phase and solver caches.
     pub integration: Vec<f64>,
     /// In the scene's MuJoCo qpos layout whatever the engine (plans are read alike).
