@@ -159,7 +159,7 @@ fn straight_to_goals(search: &Search, start: &RestState, episodes: &[Episode]) -
 /// in the way.
 fn obstacles_off_the_way(search: &Search, start: &RestState, direct: &[Episode]) -> Vec<Episode> {
     let margin = 0.03;
-    let paths: Vec<([f64; 2], [f64; 2])> = direct.iter().filter_map(|e| search.scene.objects[e.object].goal.map(|g| ([start.objects[e.object].x, start.objects[e.object].y], g.center()))).collect();
+    let paths: Vec<([f64; 2], [f64; 2])> = direct.iter().filter_map(|e| straight_path(search, start, e.object)).collect();
     let mut out: Vec<Episode> = Vec::new();
     for (j, object) in search.scene.objects.iter().enumerate() {
         if object.goal.is_some() {
@@ -184,6 +184,12 @@ fn obstacles_off_the_way(search: &Search, start: &RestState, direct: &[Episode])
     out
 }
 
+/// A target's straight way from where it starts to its goal's centre (`None` for an object
+/// without a goal).
+fn straight_path(search: &Search, start: &RestState, t: usize) -> Option<([f64; 2], [f64; 2])> {
+    search.scene.objects[t].goal.map(|g| ([start.objects[t].x, start.objects[t].y], g.center()))
+}
+
 /// The straight line from `from` to `to` as waypoints at most `STRAIGHT_SPACING` apart
 /// (`to` last).
 fn straight_waypoints(from: [f64; 2], to: [f64; 2]) -> Vec<[f64; 2]> {
@@ -202,10 +208,8 @@ fn through_obstacles_off_centre(search: &Search, start: &RestState, direct: &[Ep
     // The obstacles' own episodes are left out: the targets move them.
     let out: Vec<Episode> = direct
         .iter()
-        .filter(|e| search.scene.objects[e.object].goal.is_some())
-        .map(|e| {
-            let Some(goal) = search.scene.objects[e.object].goal else { return e.clone() };
-            let (a, b) = ([start.objects[e.object].x, start.objects[e.object].y], goal.center());
+        .filter_map(|e| straight_path(search, start, e.object).map(|path| (e, path)))
+        .map(|(e, (a, b))| {
             // The first obstacle across the path, by its footprint's extent along and across it.
             let crossing = search.scene.objects.iter().enumerate().filter(|(j, o)| *j != e.object && o.goal.is_none()).filter_map(|(j, o)| across_path(start.objects[j], o.properties.half_extents, a, b)).filter(|x| x.2 > -CLEARANCE && x.1 < CLEARANCE).min_by(|x, y| x.0[0].total_cmp(&y.0[0]));
             let Some(([first, last], lo, hi, u, n)) = crossing else { return e.clone() };
@@ -253,7 +257,7 @@ const CLEARANCE: f64 = 0.15;
 /// there first, would be in the way) or X's start lies on Y's path (X, left there, would be).
 /// Otherwise the order stays as it was; with a cycle, the order is returned unchanged.
 fn dependency_order(search: &Search, start: &RestState, episodes: &[Episode]) -> Vec<Episode> {
-    let path = |t: usize| -> Option<([f64; 2], [f64; 2])> { search.scene.objects[t].goal.map(|g| ([start.objects[t].x, start.objects[t].y], g.center())) };
+    let path = |t: usize| straight_path(search, start, t);
     let near = |p: [f64; 2], (a, b): ([f64; 2], [f64; 2])| crate::geometry::point_segment_distance(p, a, b) < CLEARANCE;
     let n = episodes.len();
     // before[i][j]: episode i must come before episode j.
@@ -561,6 +565,23 @@ mod tests {
         EdgeStep { action: Action { ctrl: [0.0; 3], push_steps: 1 }, kind: ActionKind::Transit, settle_steps: 0, end }
     }
 
+    /// Calls `f` with a fresh search (simple guidance, seed 1) of `scene` and its start state.
+    fn with_search(scene: &str, f: impl FnOnce(&Search, &RestState)) {
+        use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
+        use crate::physics::MujocoPropagator;
+        use crate::planner::{Guidance, PlannerParams};
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let loaded = crate::open_scene(&root.join(scene), &Default::default()).unwrap();
+        let mut sim = MujocoPropagator::new(&loaded, Default::default());
+        let (mut generator, mut policy) = (SimpleGenerator::new(loaded.scene.robot.push_face), SimplePolicy);
+        let params = PlannerParams::default();
+        let stop = std::sync::atomic::AtomicBool::new(false);
+        let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
+        let search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
+        let start = search.tree.nodes[0].state.clone();
+        f(&search, &start);
+    }
+
     #[test]
     fn episodes_follow_the_object_that_moves_and_skip_transits_and_nudges() {
         let start = state([0.0, 0.0], &[[0.1, 0.0], [1.0, 1.0]]);
@@ -590,32 +611,22 @@ mod tests {
 
     #[test]
     fn targets_are_carried_before_the_ones_whose_goals_lie_on_their_way() {
-        use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
-        use crate::physics::MujocoPropagator;
-        use crate::planner::{Guidance, PlannerParams};
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let loaded = crate::open_scene(&root.join("scenes/abc.xml"), &Default::default()).unwrap();
-        let mut sim = MujocoPropagator::new(&loaded, Default::default());
-        let (mut generator, mut policy) = (SimpleGenerator::new(loaded.scene.robot.push_face), SimplePolicy);
-        let params = PlannerParams::default();
-        let stop = std::sync::atomic::AtomicBool::new(false);
-        let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
-        let search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
-        let start = search.tree.nodes[0].state.clone();
-        // abc: cylinder_b's goal lies on the straight paths of box_a and wide_box_c, so it goes last.
-        let e = |object: usize| Episode { object, waypoints: vec![[0.0, 0.0]] };
-        let order = |episodes: Vec<Episode>| dependency_order(&search, &start, &episodes).iter().map(|e| e.object).collect::<Vec<_>>();
-        assert_eq!(order(vec![e(1), e(0), e(2)]), vec![0, 2, 1]);
-        assert_eq!(order(vec![e(2), e(1), e(0)]), vec![2, 0, 1]);
-        // The straight episodes go to the goal in waypoints at most STRAIGHT_SPACING apart.
-        let direct = straight_to_goals(&search, &start, &[e(0)]);
-        let w = &direct[0].waypoints;
-        assert_eq!(*w.last().unwrap(), search.scene.objects[0].goal.unwrap().center());
-        let mut from = [start.objects[0].x, start.objects[0].y];
-        for p in w {
-            assert!((p[0] - from[0]).hypot(p[1] - from[1]) <= STRAIGHT_SPACING + 1e-12);
-            from = *p;
-        }
+        with_search("scenes/abc.xml", |search, start| {
+            // abc: cylinder_b's goal lies on the straight paths of box_a and wide_box_c, so it goes last.
+            let e = |object: usize| Episode { object, waypoints: vec![[0.0, 0.0]] };
+            let order = |episodes: Vec<Episode>| dependency_order(search, start, &episodes).iter().map(|e| e.object).collect::<Vec<_>>();
+            assert_eq!(order(vec![e(1), e(0), e(2)]), vec![0, 2, 1]);
+            assert_eq!(order(vec![e(2), e(1), e(0)]), vec![2, 0, 1]);
+            // The straight episodes go to the goal in waypoints at most STRAIGHT_SPACING apart.
+            let direct = straight_to_goals(search, start, &[e(0)]);
+            let w = &direct[0].waypoints;
+            assert_eq!(*w.last().unwrap(), search.scene.objects[0].goal.unwrap().center());
+            let mut from = [start.objects[0].x, start.objects[0].y];
+            for p in w {
+                assert!((p[0] - from[0]).hypot(p[1] - from[1]) <= STRAIGHT_SPACING + 1e-12);
+                from = *p;
+            }
+        });
     }
 
     #[test]
@@ -638,50 +649,40 @@ mod tests {
 
     #[test]
     fn a_target_goes_through_a_movable_obstacle_off_centre_or_the_obstacle_goes_off_the_way() {
-        use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
-        use crate::physics::MujocoPropagator;
-        use crate::planner::{Guidance, PlannerParams};
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let loaded = crate::open_scene(&root.join("scenes/movable_wall.xml"), &Default::default()).unwrap();
-        let mut sim = MujocoPropagator::new(&loaded, Default::default());
-        let (mut generator, mut policy) = (SimpleGenerator::new(loaded.scene.robot.push_face), SimplePolicy);
-        let params = PlannerParams::default();
-        let stop = std::sync::atomic::AtomicBool::new(false);
-        let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
-        let search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
-        let start = search.tree.nodes[0].state.clone();
-        let (boxed, wall) = (0, 1);
-        // The search's plan moved the wall too: its episode is left out, the box moves it.
-        let plan = vec![Episode { object: wall, waypoints: vec![[1.05, 0.25]] }, Episode { object: boxed, waypoints: vec![[0.5, 0.3]] }];
-        let direct = straight_to_goals(&search, &start, &plan);
-        for side in [1.0, -1.0] {
-            let through = through_obstacles_off_centre(&search, &start, &direct, side);
-            assert_eq!(through.len(), 1, "{through:?}");
-            let w = &through[0].waypoints;
-            assert_eq!(*w.last().unwrap(), search.scene.objects[boxed].goal.unwrap().center());
-            // Before and past the wall (x 0.975..1.025) the box is a quarter of the wall's
-            // length (0.46 m) off its centre line, on the side asked for.
-            let near_wall: Vec<&[f64; 2]> = w.iter().filter(|p| (0.8..=1.2).contains(&p[0])).collect();
-            assert!(!near_wall.is_empty(), "{w:?}");
-            for p in near_wall {
-                assert!((p[1] - (0.25 + side * 0.115)).abs() < 1e-9, "{p:?}");
+        with_search("scenes/movable_wall.xml", |search, start| {
+            let (boxed, wall) = (0, 1);
+            // The search's plan moved the wall too: its episode is left out, the box moves it.
+            let plan = vec![Episode { object: wall, waypoints: vec![[1.05, 0.25]] }, Episode { object: boxed, waypoints: vec![[0.5, 0.3]] }];
+            let direct = straight_to_goals(search, start, &plan);
+            for side in [1.0, -1.0] {
+                let through = through_obstacles_off_centre(search, start, &direct, side);
+                assert_eq!(through.len(), 1, "{through:?}");
+                let w = &through[0].waypoints;
+                assert_eq!(*w.last().unwrap(), search.scene.objects[boxed].goal.unwrap().center());
+                // Before and past the wall (x 0.975..1.025) the box is a quarter of the wall's
+                // length (0.46 m) off its centre line, on the side asked for.
+                let near_wall: Vec<&[f64; 2]> = w.iter().filter(|p| (0.8..=1.2).contains(&p[0])).collect();
+                assert!(!near_wall.is_empty(), "{w:?}");
+                for p in near_wall {
+                    assert!((p[1] - (0.25 + side * 0.115)).abs() < 1e-9, "{p:?}");
+                }
+                let mut from = [start.objects[boxed].x, start.objects[boxed].y];
+                for p in w {
+                    assert!((p[0] - from[0]).hypot(p[1] - from[1]) <= STRAIGHT_SPACING + 1e-12);
+                    from = *p;
+                }
             }
-            let mut from = [start.objects[boxed].x, start.objects[boxed].y];
-            for p in w {
-                assert!((p[0] - from[0]).hypot(p[1] - from[1]) <= STRAIGHT_SPACING + 1e-12);
-                from = *p;
-            }
-        }
-        // Off the way: the wall first, straight across the box's path to clear it by CLEARANCE
-        // (the nearer side; both are 0.41 m away, and the first is taken), then the box.
-        let off = off_the_way_objects(&obstacles_off_the_way(&search, &start, &direct));
-        assert_eq!(off, vec![wall, boxed]);
-        let moved = *obstacles_off_the_way(&search, &start, &direct)[0].waypoints.last().unwrap();
-        assert!((moved[0] - 1.0).abs() < 1e-9 && ((moved[1] - 0.25).abs() - (CLEARANCE + 0.03 + 0.23)).abs() < 1e-9, "{moved:?}");
-        // With no target in the order, nothing is in anyone's way.
-        let only_wall = [Episode { object: wall, waypoints: vec![[1.05, 0.25]] }];
-        assert!(through_obstacles_off_centre(&search, &start, &only_wall, 1.0).is_empty());
-        assert!(obstacles_off_the_way(&search, &start, &only_wall).is_empty());
+            // Off the way: the wall first, straight across the box's path to clear it by CLEARANCE
+            // (the nearer side; both are 0.41 m away, and the first is taken), then the box.
+            let off = off_the_way_objects(&obstacles_off_the_way(search, start, &direct));
+            assert_eq!(off, vec![wall, boxed]);
+            let moved = *obstacles_off_the_way(search, start, &direct)[0].waypoints.last().unwrap();
+            assert!((moved[0] - 1.0).abs() < 1e-9 && ((moved[1] - 0.25).abs() - (CLEARANCE + 0.03 + 0.23)).abs() < 1e-9, "{moved:?}");
+            // With no target in the order, nothing is in anyone's way.
+            let only_wall = [Episode { object: wall, waypoints: vec![[1.05, 0.25]] }];
+            assert!(through_obstacles_off_centre(search, start, &only_wall, 1.0).is_empty());
+            assert!(obstacles_off_the_way(search, start, &only_wall).is_empty());
+        });
     }
 
     fn off_the_way_objects(order: &[Episode]) -> Vec<usize> {
