@@ -25,12 +25,16 @@
 //! Before any of these, where a movable obstacle lies across a target's straight way to its
 //! goal, the target is carried through it off centre (either end first), so that the obstacle
 //! swings aside as the target passes, and failing that the obstacle is carried off the way
-//! first (see [`through_obstacles_off_centre`] and [`obstacles_off_the_way`]).
+//! first (see [`through_obstacles_off_centre`] and [`obstacles_off_the_way`]). After the
+//! search's own paths, where walls or other objects stand in a target's straight way, each
+//! target goes by a route of its own round them ([`routed_to_goals`]): where the search pushed
+//! two objects as a stack, neither has a path of its own to follow.
 //!
 //! The new plan replaces the old one only when every target ends in its goal and it is an
 //! improvement ([`super::is_improvement`]). A robot that cannot carry (a disk pushing a box)
 //! simply never gets there, and the plan stays as it was.
 
+use super::object_route::object_route;
 use super::{furthest_first, is_improvement, line_is_clear, line_is_free, steer_chain, steer_line, transit, Budget, Touch};
 use crate::geometry::Pose2;
 use crate::physics::{Contact, RestState};
@@ -39,8 +43,11 @@ use crate::planner::tree::EdgeStep;
 
 /// An object counts as moved by an action when it moved more than this (m).
 const MOVED: f64 = 0.005;
-/// The most actions one straight line (approach or carry) may take.
+/// The most actions one straight carry line may take.
 const MOST_PER_LINE: usize = 8;
+/// The most actions one straight line of a transit may take: a way back across the table, to
+/// the next object, can be 3 m long.
+const MOST_PER_TRANSIT_LINE: usize = 16;
 
 /// A run of the plan in which object `object` is the one that moves.
 #[derive(Clone, Debug, PartialEq)]
@@ -118,9 +125,10 @@ pub fn run(search: &mut Search, start: &RestState, actions: &mut Vec<EdgeStep>, 
     // (either end first), else carried off the path first.
     let [through_left, through_right] = [1.0, -1.0].map(|side| through_obstacles_off_centre(search, start, &direct, side));
     let off_the_way = obstacles_off_the_way(search, start, &direct);
+    let routed = routed_to_goals(search, start, &direct);
     let mut tried = 0u32;
     let mut orders: Vec<Vec<Episode>> = Vec::new();
-    for order in [through_left, through_right, off_the_way, direct.clone(), merged, episodes, reversed] {
+    for order in [through_left, through_right, off_the_way, direct.clone(), merged, routed, episodes, reversed] {
         if !order.is_empty() && !orders.contains(&order) {
             orders.push(order);
         }
@@ -151,6 +159,34 @@ fn straight_to_goals(search: &Search, start: &RestState, episodes: &[Episode]) -
             None => e.clone(),
         })
         .collect()
+}
+
+/// The targets of the direct order, nearest the robot first, each carried to its goal by its
+/// own way round the walls and the other objects ([`object_route`]: the others where they lie
+/// when its turn comes, the targets carried before it in their goals), one episode a leg, in
+/// straight pieces at most `STRAIGHT_SPACING` long. Empty when every such way is the straight
+/// one (then the direct order is the same) or some target has no way.
+fn routed_to_goals(search: &Search, start: &RestState, direct: &[Episode]) -> Vec<Episode> {
+    // The routes go round the other objects, so any order will do: the object nearest the
+    // robot first saves a transit (the sort is stable, so ties keep the direct order).
+    let mut nearest_first: Vec<&Episode> = direct.iter().collect();
+    nearest_first.sort_by(|a, b| start.robot.position_distance(&start.objects[a.object]).total_cmp(&start.robot.position_distance(&start.objects[b.object])));
+    let mut places = start.objects.clone();
+    let mut out = Vec::new();
+    let mut bends = false;
+    for e in nearest_first {
+        let Some((from, goal)) = straight_path(search, start, e.object) else { continue };
+        let Some(corners) = object_route(&search.scene, &places, e.object, goal) else { return Vec::new() };
+        bends |= corners.len() > 1;
+        // One episode a leg, so that each grasp faces the leg it carries along.
+        let mut at = from;
+        for c in corners {
+            out.push(Episode { object: e.object, waypoints: straight_waypoints(at, c) });
+            at = c;
+        }
+        places[e.object] = Pose2::new(goal[0], goal[1], places[e.object].yaw);
+    }
+    if bends { out } else { Vec::new() }
 }
 
 /// The direct order with every movable obstacle that lies across a target's straight path to
@@ -289,12 +325,15 @@ const STRAIGHT_SPACING: f64 = 0.25;
 fn synthesise(search: &mut Search, start: &RestState, episodes: &[Episode], budget: &mut Budget, tried: &mut u32) -> Option<Vec<EdgeStep>> {
     let mut new: Vec<EdgeStep> = Vec::new();
     let mut cur = start.clone();
+    let mut holding = None;
     for episode in episodes {
         if search.scene.is_goal(&cur.objects) {
             break;
         }
-        let r = carry_episode(search, &mut cur, &mut new, episode, budget, tried);
+        // The next leg of the object just carried goes on from the grasp the robot has.
+        let r = carry_episode(search, &mut cur, &mut new, episode, holding == Some(episode.object), budget, tried);
         r?;
+        holding = Some(episode.object);
     }
     // A target that a later carry nudged out of its goal is carried back, straight to the goal.
     for _ in 0..2 {
@@ -304,7 +343,7 @@ fn synthesise(search: &mut Search, start: &RestState, episodes: &[Episode], budg
                 break;
             }
             let back = Episode { object: t, waypoints: vec![centre] };
-            let r = carry_episode(search, &mut cur, &mut new, &back, budget, tried);
+            let r = carry_episode(search, &mut cur, &mut new, &back, false, budget, tried);
             r?;
         }
     }
@@ -323,14 +362,16 @@ const STAND_OFF: f64 = 0.12;
 /// Carries the episode's object along its waypoints, grasping it anew (at most `MOST_GRASPS`
 /// times) when the present grasp reaches no further waypoint. A grasp that reaches nothing is
 /// taken back before the next is tried.
-fn carry_episode(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeStep>, episode: &Episode, budget: &mut Budget, tried: &mut u32) -> Option<()> {
+fn carry_episode(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeStep>, episode: &Episode, holding: bool, budget: &mut Budget, tried: &mut u32) -> Option<()> {
     let m = episode.waypoints.len();
     let mut reached = 0; // waypoints passed
     let mut grasps = 0;
     // Grasps already tried from the present state (the next grasp skips them).
     let mut tried_here = 0;
     let mut fresh: Option<(RestState, usize)> = None; // the state and plan length before a grasp that has not carried yet
-    let mut need_grasp = true;
+    let mut need_grasp = !holding;
+    // The state and plan length before a pivot that has not carried yet (one per waypoint).
+    let mut pivoted: Option<(RestState, usize)> = None;
     while reached < m && !search.scene.is_goal(&cur.objects) {
         if need_grasp {
             if grasps == MOST_GRASPS {
@@ -349,9 +390,20 @@ fn carry_episode(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeSte
                 need_grasp = false;
                 tried_here = 0;
                 fresh = None;
+                pivoted = None;
             }
             None => {
-                if let Some((state, len)) = fresh.take() {
+                // A corner that the held object cannot take in one line: turn the grasp about
+                // it to face the next waypoint first (once), before letting go.
+                if fresh.is_none() && pivoted.is_none() && !need_grasp {
+                    let before = (cur.clone(), new.len());
+                    if let Some(chain) = pivot(search, cur, episode, reached, budget, tried) {
+                        advance(cur, new, chain);
+                        pivoted = Some(before);
+                        continue;
+                    }
+                }
+                for (state, len) in [pivoted.take(), fresh.take()].into_iter().flatten() {
                     *cur = state;
                     new.truncate(len);
                 }
@@ -477,7 +529,7 @@ fn follow(search: &mut Search, from: &RestState, route: &[Pose2]) -> Option<Vec<
     let mut at = from.clone();
     for (k, pose) in route.iter().enumerate() {
         // Only the grasp itself needs to be hit to the millimetre.
-        let part = steer_line(search, &at, pose, MOST_PER_LINE, k + 1 == route.len())?;
+        let part = steer_line(search, &at, pose, MOST_PER_TRANSIT_LINE, k + 1 == route.len())?;
         if let Some(s) = part.last() {
             at = s.end.clone();
         }
@@ -493,15 +545,12 @@ fn follow(search: &mut Search, from: &RestState, route: &[Pose2]) -> Option<Vec<
 fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: usize, budget: &mut Budget, tried: &mut u32) -> Option<(Vec<EdgeStep>, usize)> {
     let t = episode.object;
     let o = cur.objects[t];
-    // The object's bearing in the grasp: facing the way the object goes is the heading less it.
-    let rel = cur.robot.relative(&o);
-    let bearing = rel.y.atan2(rel.x);
     for shift in SHIFTS {
         for w in furthest_first(reached + 1, episode.waypoints.len()) {
             let point = episode.waypoints[w - 1];
             let heading = (point[1] - o.y).atan2(point[0] - o.x);
             let target = [point[0] - shift * heading.sin(), point[1] + shift * heading.cos()];
-            for yaw in [cur.robot.yaw, crate::geometry::wrap_angle(heading - bearing)] {
+            for yaw in [cur.robot.yaw, facing(cur, t, point)] {
                 if budget.exhausted(search) {
                     return None;
                 }
@@ -511,23 +560,66 @@ fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: 
                 }
                 *tried += 1;
                 let ch = steer_chain(search, cur, &to, MOST_PER_LINE);
-                let Some(chain) = ch else { continue };
-                let Some(end) = chain.last().map(|s| s.end.clone()) else { continue };
+                let Some(mut chain) = ch else { continue };
+                let Some(mut end) = chain.last().map(|s| s.end.clone()) else { continue };
+                let tol = search.params.shortcut_tolerance;
+                let off = |p: Pose2| (p.x - target[0]).hypot(p.y - target[1]);
+                // A heavy object lags behind the grasp until it rests against the palm: one more
+                // line from where it came to rest carries it the rest of the way.
+                let lagging = off(end.objects[t]) > tol && off(end.objects[t]) < 0.5 * off(o);
+                if lagging && chain.len() + 1 < MOST_PER_LINE {
+                    let again = carry_pose(&end, t, target, yaw);
+                    if line_is_clear(search, &end, &again) {
+                        if let Some(more) = steer_chain(search, &end, &again, MOST_PER_LINE - chain.len()) {
+                            if let Some(s) = more.last() {
+                                end = s.end.clone();
+                            }
+                            chain.extend(more);
+                        }
+                    }
+                }
                 if knocks_out(search, cur, &end, t) {
                     continue;
                 }
                 let p = end.objects[t];
                 // A target's last waypoint is its goal's centre: anywhere in the goal will do, off
                 // its edge (where carrying the next object could nudge it out).
-                let tol = search.params.shortcut_tolerance;
                 let in_goal = w == episode.waypoints.len() && search.scene.objects[t].goal.is_some_and(|g| g.center() == point && g.contains_within(p.x, p.y, tol));
-                if (p.x - target[0]).hypot(p.y - target[1]) <= search.params.shortcut_tolerance || in_goal || search.scene.is_goal(&end.objects) {
+                if off(p) <= tol || in_goal || search.scene.is_goal(&end.objects) {
                     return Some((chain, w));
                 }
             }
         }
     }
     None
+}
+
+/// The robot yaw at which object `t`, held where it is in the grasp, faces the way to `point`:
+/// the heading to the point less the object's bearing in the robot's frame.
+fn facing(cur: &RestState, t: usize, point: [f64; 2]) -> f64 {
+    let o = cur.objects[t];
+    let rel = cur.robot.relative(&o);
+    crate::geometry::wrap_angle((point[1] - o.y).atan2(point[0] - o.x) - rel.y.atan2(rel.x))
+}
+
+/// Turns the robot about the object it holds, keeping the object where it is, to face the way
+/// from the object to the waypoint after `reached`; `None` when the turn is slight, blocked, or
+/// moves the object more than `shortcut_tolerance`.
+fn pivot(search: &mut Search, cur: &RestState, episode: &Episode, reached: usize, budget: &mut Budget, tried: &mut u32) -> Option<Vec<EdgeStep>> {
+    let t = episode.object;
+    let o = cur.objects[t];
+    let yaw = facing(cur, t, episode.waypoints[reached]);
+    if crate::geometry::wrap_angle(yaw - cur.robot.yaw).abs() < 0.1 || budget.exhausted(search) {
+        return None;
+    }
+    let to = carry_pose(cur, t, [o.x, o.y], yaw);
+    if !line_is_clear(search, cur, &to) {
+        return None;
+    }
+    *tried += 1;
+    let chain = steer_chain(search, cur, &to, MOST_PER_LINE)?;
+    let end = chain.last()?.end.objects[t];
+    (end.position_distance(&o) <= search.params.shortcut_tolerance).then_some(chain)
 }
 
 /// Whether going from `before` to `after` took a target other than `t` out of its goal (a carry
@@ -682,6 +774,38 @@ mod tests {
             let only_wall = [Episode { object: wall, waypoints: vec![[1.05, 0.25]] }];
             assert!(through_obstacles_off_centre(search, start, &only_wall, 1.0).is_empty());
             assert!(obstacles_off_the_way(search, start, &only_wall).is_empty());
+        });
+    }
+
+    #[test]
+    fn targets_whose_straight_way_is_blocked_get_routes_of_their_own_one_episode_a_leg() {
+        with_search("scenes/dual_slalom.xml", |search, start| {
+            let (boxed, cylinder) = (0, 1);
+            let e = |object: usize| Episode { object, waypoints: vec![[0.0, 0.0]] };
+            // The cylinder comes first in the direct order; the box, nearer the robot, goes first.
+            let direct = straight_to_goals(search, start, &[e(cylinder), e(boxed)]);
+            let routed = routed_to_goals(search, start, &direct);
+            let objects: Vec<usize> = routed.iter().map(|e| e.object).collect();
+            let legs_of = |t: usize| objects.iter().filter(|&&o| o == t).count();
+            assert_eq!(objects[0], boxed, "{objects:?}");
+            assert!(legs_of(boxed) >= 3 && legs_of(cylinder) >= 3, "two walls to pass, each: {objects:?}");
+            assert!(objects.windows(2).filter(|w| w[0] != w[1]).count() == 1, "each object's legs in one run: {objects:?}");
+            // Each object's last leg ends at its goal's centre, and every leg is cut into pieces
+            // at most STRAIGHT_SPACING long.
+            for t in [boxed, cylinder] {
+                let legs: Vec<&Episode> = routed.iter().filter(|e| e.object == t).collect();
+                assert_eq!(*legs.last().unwrap().waypoints.last().unwrap(), search.scene.objects[t].goal.unwrap().center());
+                let mut from = [start.objects[t].x, start.objects[t].y];
+                for p in legs.iter().flat_map(|e| e.waypoints.iter()) {
+                    assert!((p[0] - from[0]).hypot(p[1] - from[1]) <= STRAIGHT_SPACING + 1e-12);
+                    from = *p;
+                }
+            }
+        });
+        // On an open table every way is straight: no routed order.
+        with_search("scenes/push_one.xml", |search, start| {
+            let direct = straight_to_goals(search, start, &[Episode { object: 0, waypoints: vec![[0.0, 0.0]] }]);
+            assert!(routed_to_goals(search, start, &direct).is_empty());
         });
     }
 

@@ -19,6 +19,7 @@
 mod carry;
 mod jump;
 mod naive;
+mod object_route;
 mod transit;
 
 use super::context::{Progress, Search};

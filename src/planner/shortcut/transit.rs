@@ -22,6 +22,10 @@ const JOIN_RADIUS: f64 = 0.16;
 /// How far grid positions keep from the workspace's edge (m): a robot steered along the edge
 /// overshoots it by a few millimetres.
 const EDGE_MARGIN: f64 = 0.03;
+/// What the robot keeps from everything on the lines that string pulling draws between grid
+/// positions, where it touches nothing (m): a velocity-driven robot steered along a line
+/// strays from it by a centimetre or two, and a line that grazes a wall's end then hits it.
+const MARGIN: f64 = 0.02;
 /// The most grid positions the search expands before it gives up.
 const MOST_EXPANSIONS: usize = 4000;
 
@@ -55,7 +59,10 @@ pub(crate) fn route(search: &mut Search, at: &RestState, start: &Pose2, goal: &P
     while i + 1 < n {
         let mut j = n - 1;
         while j > i + 1 {
-            if line_is_free(search, at, &path[i], &path[j], touch(i, j)) {
+            let t = touch(i, j);
+            // A line that touches nothing keeps a margin: a steered robot strays from it.
+            let free = if t == Touch::Nothing { line_keeps_margin(search, at, &path[i], &path[j]) } else { line_is_free(search, at, &path[i], &path[j], t) };
+            if free {
                 break;
             }
             j -= 1;
@@ -69,6 +76,17 @@ pub(crate) fn route(search: &mut Search, at: &RestState, start: &Pose2, goal: &P
         i = j;
     }
     Some(out)
+}
+
+/// Whether the robot's line from `a` to `b` touches nothing, nor do the lines `MARGIN` to
+/// either side of it.
+fn line_keeps_margin(search: &mut Search, at: &RestState, a: &Pose2, b: &Pose2) -> bool {
+    let len = a.position_distance(b);
+    let n = if len > 1e-9 { [-(b.y - a.y) / len, (b.x - a.x) / len] } else { [0.0, 0.0] };
+    [0.0, MARGIN, -MARGIN].into_iter().all(|d| {
+        let shift = |p: &Pose2| Pose2::new(p.x + d * n[0], p.y + d * n[1], p.yaw);
+        line_is_free(search, at, &shift(a), &shift(b), Touch::Nothing)
+    })
 }
 
 /// What a single line that is both the first and the last may touch.
@@ -223,6 +241,8 @@ mod tests {
         let mut a = start;
         for (k, b) in route.iter().enumerate() {
             assert!(line_is_free(&mut search, &at, &a, b, if k == 0 { Touch::Only(0) } else { Touch::Nothing }), "line {k} of {route:?}");
+            // The lines that touch nothing keep a margin to either side.
+            assert!(k == 0 || line_keeps_margin(&mut search, &at, &a, b), "line {k} of {route:?}");
             a = *b;
         }
     }
