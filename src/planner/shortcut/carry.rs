@@ -128,13 +128,14 @@ pub fn run(search: &mut Search, start: &RestState, actions: &mut Vec<EdgeStep>, 
     let routed = routed_to_goals(search, start, &direct);
     let mut tried = 0u32;
     let mut orders: Vec<Vec<Episode>> = Vec::new();
-    for order in [through_left, through_right, off_the_way, direct.clone(), merged, routed, episodes, reversed] {
+    for order in [through_left, through_right, off_the_way, direct.clone(), merged, routed.clone(), episodes, reversed] {
         if !order.is_empty() && !orders.contains(&order) {
             orders.push(order);
         }
     }
     for order in orders {
-        if let Some(new) = synthesise(search, start, &order, budget, &mut tried) {
+        let legs = order == routed;
+        if let Some(new) = synthesise(search, start, &order, legs, budget, &mut tried) {
             if is_improvement(&new, actions, search.params.plan_cost) {
                 *actions = new;
                 return (tried, 1);
@@ -322,7 +323,7 @@ const STRAIGHT_SPACING: f64 = 0.25;
 
 /// Carries the episodes' objects in turn from the start state; the plan, if every target ends
 /// in its goal.
-fn synthesise(search: &mut Search, start: &RestState, episodes: &[Episode], budget: &mut Budget, tried: &mut u32) -> Option<Vec<EdgeStep>> {
+fn synthesise(search: &mut Search, start: &RestState, episodes: &[Episode], legs: bool, budget: &mut Budget, tried: &mut u32) -> Option<Vec<EdgeStep>> {
     let mut new: Vec<EdgeStep> = Vec::new();
     let mut cur = start.clone();
     let mut holding = None;
@@ -330,8 +331,12 @@ fn synthesise(search: &mut Search, start: &RestState, episodes: &[Episode], budg
         if search.scene.is_goal(&cur.objects) {
             break;
         }
-        // The next leg of the object just carried goes on from the grasp the robot has.
-        let r = carry_episode(search, &mut cur, &mut new, episode, holding == Some(episode.object), budget, tried);
+        let style = match (legs, holding == Some(episode.object)) {
+            (false, _) => Style::Alone,
+            (true, false) => Style::FirstLeg,
+            (true, true) => Style::NextLeg,
+        };
+        let r = carry_episode(search, &mut cur, &mut new, episode, style, budget, tried);
         r?;
         holding = Some(episode.object);
     }
@@ -343,11 +348,24 @@ fn synthesise(search: &mut Search, start: &RestState, episodes: &[Episode], budg
                 break;
             }
             let back = Episode { object: t, waypoints: vec![centre] };
-            let r = carry_episode(search, &mut cur, &mut new, &back, false, budget, tried);
+            let r = carry_episode(search, &mut cur, &mut new, &back, Style::Alone, budget, tried);
             r?;
         }
     }
     search.scene.is_goal(&cur.objects).then_some(new)
+}
+
+/// How an episode is carried.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Style {
+    /// On its own: grasped first, each line kept only if it lands.
+    Alone,
+    /// The first leg of a route ([`routed_to_goals`]): grasped first, and a line that leaves a
+    /// heavy object lagging short of its waypoint gets one more line.
+    FirstLeg,
+    /// A later leg of the same object's route: goes on from the grasp the robot has, turning
+    /// about the object to face the leg where it must ([`pivot`]), as a first leg otherwise.
+    NextLeg,
 }
 
 /// Most grasps per episode (a grasp is tried anew when the present one reaches no further
@@ -362,14 +380,14 @@ const STAND_OFF: f64 = 0.12;
 /// Carries the episode's object along its waypoints, grasping it anew (at most `MOST_GRASPS`
 /// times) when the present grasp reaches no further waypoint. A grasp that reaches nothing is
 /// taken back before the next is tried.
-fn carry_episode(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeStep>, episode: &Episode, holding: bool, budget: &mut Budget, tried: &mut u32) -> Option<()> {
+fn carry_episode(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeStep>, episode: &Episode, style: Style, budget: &mut Budget, tried: &mut u32) -> Option<()> {
     let m = episode.waypoints.len();
     let mut reached = 0; // waypoints passed
     let mut grasps = 0;
     // Grasps already tried from the present state (the next grasp skips them).
     let mut tried_here = 0;
     let mut fresh: Option<(RestState, usize)> = None; // the state and plan length before a grasp that has not carried yet
-    let mut need_grasp = !holding;
+    let mut need_grasp = style != Style::NextLeg;
     // The state and plan length before a pivot that has not carried yet (one per waypoint).
     let mut pivoted: Option<(RestState, usize)> = None;
     while reached < m && !search.scene.is_goal(&cur.objects) {
@@ -383,7 +401,7 @@ fn carry_episode(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeSte
             g?;
             tried_here += 1;
         }
-        match carry_step(search, cur, episode, reached, budget, tried) {
+        match carry_step(search, cur, episode, reached, style != Style::Alone, budget, tried) {
             Some((chain, w)) => {
                 advance(cur, new, chain);
                 reached = w;
@@ -393,9 +411,9 @@ fn carry_episode(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeSte
                 pivoted = None;
             }
             None => {
-                // A corner that the held object cannot take in one line: turn the grasp about
-                // it to face the next waypoint first (once), before letting go.
-                if fresh.is_none() && pivoted.is_none() && !need_grasp {
+                // A corner between two legs that the held object cannot take in one line:
+                // turn the grasp about it to face the next leg first (once), before letting go.
+                if style == Style::NextLeg && reached == 0 && pivoted.is_none() && !need_grasp {
                     let before = (cur.clone(), new.len());
                     if let Some(chain) = pivot(search, cur, episode, reached, budget, tried) {
                         advance(cur, new, chain);
@@ -541,8 +559,9 @@ fn follow(search: &mut Search, from: &RestState, route: &[Pose2]) -> Option<Vec<
 /// One carry line from the present grasp: to the furthest waypoint after `reached` that the
 /// object gets within `shortcut_tolerance` of (or that puts every target in its goal), at the
 /// robot's yaw or turned towards the waypoint; failing that, to the waypoints shifted across
-/// the direction of travel (`SHIFTS`). Returns the line and the waypoint's number.
-fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: usize, budget: &mut Budget, tried: &mut u32) -> Option<(Vec<EdgeStep>, usize)> {
+/// the direction of travel (`SHIFTS`). With `lag`, a line that leaves the object more than
+/// half the way there but short gets one more. Returns the line and the waypoint's number.
+fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: usize, lag: bool, budget: &mut Budget, tried: &mut u32) -> Option<(Vec<EdgeStep>, usize)> {
     let t = episode.object;
     let o = cur.objects[t];
     for shift in SHIFTS {
@@ -567,7 +586,7 @@ fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: 
                 // A heavy object lags behind the grasp until it rests against the palm: one more
                 // line from where it came to rest carries it the rest of the way.
                 let lagging = off(end.objects[t]) > tol && off(end.objects[t]) < 0.5 * off(o);
-                if lagging && chain.len() + 1 < MOST_PER_LINE {
+                if lag && lagging && chain.len() + 1 < MOST_PER_LINE {
                     let again = carry_pose(&end, t, target, yaw);
                     if line_is_clear(search, &end, &again) {
                         if let Some(more) = steer_chain(search, &end, &again, MOST_PER_LINE - chain.len()) {
