@@ -11,7 +11,7 @@
 use crate::geometry::Pose2;
 use crate::scene::footprint::Footprint;
 use crate::scene::Scene;
-use std::cmp::Ordering;
+use super::transit::Open;
 use std::collections::{BinaryHeap, HashMap};
 
 /// Grid spacing of the search (m): fine enough to find a 0.35 m gap for a 0.23 m wide carry.
@@ -143,24 +143,6 @@ fn distance(f: &Footprint, p: [f64; 2]) -> f64 {
             }
             (0..n).map(|i| crate::geometry::point_segment_distance(p, ps[i], ps[(i + 1) % n])).fold(f64::INFINITY, f64::min)
         }
-    }
-}
-
-#[derive(Clone, Copy, PartialEq)]
-struct Open {
-    f: f64,
-    cell: (i32, i32),
-}
-impl Eq for Open {}
-impl Ord for Open {
-    fn cmp(&self, other: &Self) -> Ordering {
-        // A min-heap on f, ties broken by cell so that the order is deterministic.
-        other.f.total_cmp(&self.f).then_with(|| other.cell.cmp(&self.cell))
-    }
-}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
     }
 }
 

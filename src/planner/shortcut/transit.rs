@@ -99,10 +99,12 @@ pub(crate) fn combine(a: Touch, b: Touch) -> Touch {
     }
 }
 
+/// An open grid cell of an A* search, by its estimated total cost `f` (also the object
+/// routes' search).
 #[derive(Clone, Copy, PartialEq)]
-struct Open {
-    f: f64,
-    cell: (i32, i32),
+pub(super) struct Open {
+    pub f: f64,
+    pub cell: (i32, i32),
 }
 impl Eq for Open {}
 impl Ord for Open {
