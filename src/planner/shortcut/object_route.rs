@@ -78,9 +78,9 @@ impl World<'_> {
 /// `to` last (just `[to]` when the straight line is clear). `None` when there is no such way.
 pub(crate) fn object_route(scene: &Scene, places: &[Pose2], t: usize, to: [f64; 2]) -> Option<Vec<[f64; 2]>> {
     let from = [places[t].x, places[t].y];
-    let radius = scene.shapes.objects[t].iter().map(reach).fold(0.0, f64::max);
+    let radius = footprints(scene, t).iter().map(reach).fold(0.0, f64::max);
     let clearance = Clearance { carry: radius.max(scene.robot.half_extents[1]) + MARGIN, object: radius };
-    let others = places.iter().enumerate().filter(|&(j, _)| j != t).flat_map(|(j, pose)| scene.shapes.objects[j].iter().map(move |f| f.placed(pose))).collect();
+    let others = places.iter().enumerate().filter(|&(j, _)| j != t).flat_map(|(j, pose)| footprints(scene, j).into_iter().map(move |f| f.placed(pose))).collect();
     let world = World { scene, others, clearance, ends: [from, to] };
     if world.line_allowed(from, to) {
         return Some(vec![to]);
@@ -117,6 +117,18 @@ fn without_slight_bends(world: &World, from: [f64; 2], mut corners: Vec<[f64; 2]
         }
     }
     corners
+}
+
+/// Object `j`'s footprints in its body frame; for a scene read without them (a toy world), the
+/// disc round its half-extents.
+fn footprints(scene: &Scene, j: usize) -> Vec<Footprint> {
+    match scene.shapes.objects.get(j) {
+        Some(f) if !f.is_empty() => f.clone(),
+        _ => {
+            let h = scene.objects[j].properties.half_extents;
+            vec![Footprint::Circle { center: [0.0, 0.0], radius: h[0].hypot(h[1]) }]
+        }
+    }
 }
 
 /// How far a footprint reaches from its body's origin (m).
