@@ -193,7 +193,7 @@ mod tests {
         let fixture = root.join("tests/fixtures/model_tiny");
         let mut guidances = Vec::new();
         for name in ["learned", "simple"] {
-            let (g, p) = guidance::build(name, &scene, Some(&fixture), &root.join("models")).unwrap();
+            let (g, p) = guidance::build(name, &scene, Some(&fixture), &root.join("models"), guidance::onnx::Selection::DEFAULT).unwrap();
             guidances.push((name.to_string(), g, p));
         }
         let params = PlannerParams::default();

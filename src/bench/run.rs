@@ -14,7 +14,7 @@ use std::sync::Mutex;
 
 /// Makes the generator and policy of a configuration for one trial (the CLI knows where
 /// learned models live).
-pub type GuidanceFactory<'f> = dyn Fn(&LoadedScene, &str) -> Result<(Box<dyn crate::guidance::Generator + Send>, Box<dyn crate::guidance::Policy + Send>), String> + Sync + 'f;
+pub type GuidanceFactory<'f> = dyn Fn(&LoadedScene, &str, crate::guidance::onnx::Selection) -> Result<(Box<dyn crate::guidance::Generator + Send>, Box<dyn crate::guidance::Policy + Send>), String> + Sync + 'f;
 
 pub struct BenchPlan<'a> {
     pub scenes: Vec<(String, LoadedScene)>,
@@ -129,10 +129,10 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
     let seed = trial_seed(plan.base_seed, scene_name, &label, job.trial);
     let algorithm: Algorithm = c.algorithm.parse()?;
     let guidance_name = if c.algorithm == "rrt" { "simple" } else { c.guidance.as_str() };
-    let (mut generator, mut policy) = (plan.guidance)(loaded, guidance_name)?;
+    let params = &plan.params[job.scene];
+    let (mut generator, mut policy) = (plan.guidance)(loaded, guidance_name, crate::guidance::onnx::Selection::of(params))?;
     let guidance = planner::Guidance { name: guidance_name.into(), generator: generator.as_mut(), policy: policy.as_mut() };
     let mut sim = open_engine(plan.engine, loaded, &plan.overrides, plan.settings).map_err(|e| e.to_string())?;
-    let params = &plan.params[job.scene];
     let r = planner::plan(algorithm, &loaded.scene, sim.as_mut(), guidance, params, seed, stop, &mut Silent);
     let s = &r.stats;
     Ok(TrialRecord {
@@ -193,7 +193,7 @@ mod tests {
     /// As [`with_plan`], with a step cap (0 = none).
     fn with_step_cap<T>(trials: u32, iterations: u64, step_limit: u64, threads: usize, f: impl FnOnce(&BenchPlan) -> T) -> T {
         let loaded = crate::scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/push_one.xml")).unwrap();
-        let factory = |l: &LoadedScene, g: &str| crate::guidance::build(g, &l.scene, None, std::path::Path::new("models"));
+        let factory = |l: &LoadedScene, g: &str, selection| crate::guidance::build(g, &l.scene, None, std::path::Path::new("models"), selection);
         let plan = BenchPlan {
             scenes: vec![("push_one".into(), loaded)],
             configurations: parse_configurations("rrt").unwrap(),

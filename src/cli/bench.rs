@@ -226,13 +226,13 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
     for (name, loaded) in &scenes {
         for c in &configurations {
             if c.algorithm != "rrt" {
-                nudge::guidance::build(&c.guidance, &loaded.scene, args.models.as_deref(), &root).map_err(|m| usage(format!("{name}: {m}")))?;
+                nudge::guidance::build(&c.guidance, &loaded.scene, args.models.as_deref(), &root, nudge::guidance::onnx::Selection::DEFAULT).map_err(|m| usage(format!("{name}: {m}")))?;
             }
         }
     }
     let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
     let models = args.models.clone();
-    let factory = |loaded: &nudge::scene::LoadedScene, guidance: &str| nudge::guidance::build(guidance, &loaded.scene, models.as_deref(), &root);
+    let factory = |loaded: &nudge::scene::LoadedScene, guidance: &str, selection| nudge::guidance::build(guidance, &loaded.scene, models.as_deref(), &root, selection);
     let mut plan = BenchPlan {
         scenes,
         configurations,

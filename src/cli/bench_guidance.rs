@@ -34,7 +34,7 @@ pub fn run(args: BenchGuidanceArgs) -> Result<Outcome, nudge::Error> {
     let root = guidance::default_models_root();
     let mut guidances = Vec::new();
     for name in ["learned", "simple"] {
-        let (g, p) = guidance::build(name, &scene, args.models.as_deref(), &root).map_err(nudge::Error::Usage)?;
+        let (g, p) = guidance::build(name, &scene, args.models.as_deref(), &root, guidance::onnx::Selection::DEFAULT).map_err(nudge::Error::Usage)?;
         guidances.push((name.to_string(), g, p));
     }
     let params = PlannerParams::default();

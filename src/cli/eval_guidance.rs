@@ -47,7 +47,7 @@ pub fn run(args: EvalArgs) -> Result<Outcome, nudge::Error> {
     let root = guidance::default_models_root();
     let mut guidances = Vec::new();
     for name in &args.guidance {
-        let (g, p) = guidance::build(name, &scene, args.models.as_deref(), &root).map_err(nudge::Error::Usage)?;
+        let (g, p) = guidance::build(name, &scene, args.models.as_deref(), &root, guidance::onnx::Selection::DEFAULT).map_err(nudge::Error::Usage)?;
         guidances.push((name.to_string(), g, p));
     }
     if let Some(path) = &args.picture {

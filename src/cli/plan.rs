@@ -228,11 +228,11 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
     if threads > 1 {
         params.iteration_streams = true;
     }
-    let (mut generator, mut policy) = nudge::guidance::build(&guidance_name, &scene, args.models.as_deref(), &root).map_err(nudge::Error::Usage)?;
+    let (mut generator, mut policy) = nudge::guidance::build(&guidance_name, &scene, args.models.as_deref(), &root, nudge::guidance::onnx::Selection::of(&params)).map_err(nudge::Error::Usage)?;
     // Each helper thread has guidance of its own (ONNX sessions are not shared between threads).
     let mut helper_guidance = Vec::with_capacity(threads - 1);
     for _ in 1..threads {
-        helper_guidance.push(nudge::guidance::build(&guidance_name, &scene, args.models.as_deref(), &root).map_err(nudge::Error::Usage)?);
+        helper_guidance.push(nudge::guidance::build(&guidance_name, &scene, args.models.as_deref(), &root, nudge::guidance::onnx::Selection::of(&params)).map_err(nudge::Error::Usage)?);
     }
     if !args.quiet {
         for note in nudge::guidance::notes(&guidance_name, &scene, args.models.as_deref(), &root) {

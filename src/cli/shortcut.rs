@@ -96,7 +96,7 @@ pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
         (None, None) if nudge::guidance::parse_name(&input.guidance).is_ok() => input.guidance.clone(),
         (None, None) => nudge::guidance::default_name(&scene, &root).to_string(),
     };
-    let (mut generator, mut policy) = nudge::guidance::build(&guidance_name, &scene, args.models.as_deref(), &root).map_err(nudge::Error::Usage)?;
+    let (mut generator, mut policy) = nudge::guidance::build(&guidance_name, &scene, args.models.as_deref(), &root, nudge::guidance::onnx::Selection::of(&params)).map_err(nudge::Error::Usage)?;
     let guidance = Guidance { name: guidance_name.clone(), generator: generator.as_mut(), policy: policy.as_mut() };
     let stop = Arc::new(AtomicBool::new(false));
     {

@@ -119,11 +119,12 @@ pub fn parse_name(name: &str) -> Result<(&str, &str), String> {
 
 /// Builds the named guidance for a scene's robot ([`NAMES`]): `simple`, or `learned` from
 /// `models` (a model folder) or else the folder under `models_root` trained for this robot, or
-/// a `GENERATOR/POLICY` mix.
+/// a `GENERATOR/POLICY` mix. `selection` is the learned generator's choice among the cGAN's
+/// states (`learned` only; `gan` takes them as they come).
 ///
 /// # Errors
 /// An unknown name, or learned guidance whose models are missing, broken or for another robot.
-pub fn build(name: &str, scene: &Scene, models: Option<&std::path::Path>, models_root: &std::path::Path) -> Result<(Box<dyn Generator + Send>, Box<dyn Policy + Send>), String> {
+pub fn build(name: &str, scene: &Scene, models: Option<&std::path::Path>, models_root: &std::path::Path, selection: onnx::Selection) -> Result<(Box<dyn Generator + Send>, Box<dyn Policy + Send>), String> {
     let (generator_kind, policy_kind) = parse_name(name)?;
     let learned = if generator_kind != "simple" || policy_kind != "simple" {
         let dir = match models {
@@ -142,7 +143,7 @@ pub fn build(name: &str, scene: &Scene, models: Option<&std::path::Path>, models
     };
     let generator: Box<dyn Generator + Send> = match learned_generator.filter(|_| generator_kind != "simple") {
         Some(mut g) => {
-            g.set_selection((generator_kind == "learned").then_some(onnx::Selection::DEFAULT))?;
+            g.set_selection((generator_kind == "learned").then_some(selection))?;
             g.set_guard(generator_kind == "learned");
             Box::new(g)
         }

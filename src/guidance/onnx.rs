@@ -282,6 +282,11 @@ pub struct Selection {
 impl Selection {
     /// The shipped setting (BENCHMARKS.md, "Learned guidance": measured against others).
     pub const DEFAULT: Selection = Selection { proposals: 16, temperature: 1e-3 };
+
+    /// The setting a search's parameters ask for (`selection_proposals`, `selection_temperature`).
+    pub fn of(params: &crate::planner::PlannerParams) -> Selection {
+        Selection { proposals: params.selection_proposals as usize, temperature: params.selection_temperature }
+    }
 }
 
 /// f_mu and f_sigma2 with the weights of Eq. (2): the expected distance of actions.

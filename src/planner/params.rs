@@ -104,6 +104,12 @@ pub struct PlannerParams {
     /// search on several threads always does; with this on, one thread gives the same plan as
     /// any number of threads (see `planner::parallel`). Off: one stream for the whole search.
     pub iteration_streams: bool,
+    /// Learned generator (`--guidance learned`): cGAN states drawn per query, of which those
+    /// of low loss L under the forward models are kept (see `guidance::onnx::Selection`).
+    pub selection_proposals: u32,
+    /// ... and the temperature of that choice: each is kept with probability ∝ exp(-L/T),
+    /// without replacement. 0 keeps the lowest; the cGAN's training target (MCMC) has T = 0.005.
+    pub selection_temperature: f64,
 }
 
 impl Default for PlannerParams {
@@ -136,6 +142,8 @@ impl Default for PlannerParams {
             shortcut_time_s: 120.0,
             improve_steps: 0,
             iteration_streams: false,
+            selection_proposals: crate::guidance::onnx::Selection::DEFAULT.proposals as u32,
+            selection_temperature: crate::guidance::onnx::Selection::DEFAULT.temperature,
         }
     }
 }
@@ -185,12 +193,16 @@ impl PlannerParams {
             ("shortcut_step_ratio", self.shortcut_step_ratio),
             ("shortcut_tolerance", self.shortcut_tolerance),
             ("shortcut_yaw_tolerance", self.shortcut_yaw_tolerance),
+            ("selection_temperature", self.selection_temperature),
         ] {
             if !(x.is_finite() && x >= 0.0) {
                 return Err(format!("{name} must be a non-negative number, got {x}"));
             }
         }
         super::shortcut::Shortcutter::parse_list(&self.shortcutters).map_err(|e| format!("shortcutters: {e}"))?;
+        if self.selection_proposals == 0 || self.selection_proposals > 1024 {
+            return Err(format!("selection_proposals must be in 1..=1024, got {}", self.selection_proposals));
+        }
         if self.shortcut_step_ratio > 100.0 {
             return Err(format!("shortcut_step_ratio must be in [0, 100], got {}", self.shortcut_step_ratio));
         }
@@ -209,6 +221,17 @@ mod tests {
         assert_eq!((p.goal_bias, p.target_bias, p.robot_bias), (0.1, 0.1, 0.1));
         assert_eq!((p.min_duration, p.max_duration), (0.05, 0.6));
         assert_eq!(p.control_samples, 8);
+    }
+
+    #[test]
+    fn the_default_generator_selection_is_the_shipped_one_and_its_ranges_are_checked() {
+        let p = PlannerParams::default();
+        assert_eq!(crate::guidance::onnx::Selection::of(&p), crate::guidance::onnx::Selection::DEFAULT);
+        let sel = toml::from_str::<PlannerParams>("selection_temperature = 0.005\nselection_proposals = 32\n").unwrap();
+        sel.validate().unwrap();
+        assert_eq!(crate::guidance::onnx::Selection::of(&sel), crate::guidance::onnx::Selection { proposals: 32, temperature: 0.005 });
+        assert!(toml::from_str::<PlannerParams>("selection_proposals = 0\n").unwrap().validate().is_err());
+        assert!(toml::from_str::<PlannerParams>("selection_temperature = -1.0\n").unwrap().validate().is_err());
     }
 
     #[test]
