@@ -35,7 +35,7 @@
 //! simply never gets there, and the plan stays as it was.
 
 use super::object_route::object_route;
-use super::{furthest_first, is_improvement, line_is_clear, line_is_free, steer_chain, steer_line, transit, Budget, Touch};
+use super::{correct_line, furthest_first, is_improvement, line_is_clear, line_is_free, steer_line, transit, Budget, Touch};
 use crate::geometry::Pose2;
 use crate::physics::{Contact, RestState};
 use crate::planner::context::Search;
@@ -387,8 +387,11 @@ fn carry_episode(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeSte
     // Grasps already tried from the present state (the next grasp skips them).
     let mut tried_here = 0;
     let mut fresh: Option<(RestState, usize)> = None; // the state and plan length before a grasp that has not carried yet
-    let mut need_grasp = style != Style::NextLeg;
-    // The state and plan length before a pivot that has not carried yet (one per waypoint).
+    // A robot that already has the object right before its push face (the start state of
+    // most scenes, or where the last episode left it) tries carrying from there first.
+    let mut need_grasp = style != Style::NextLeg && !in_hand(search, cur, episode.object);
+    // The state and plan length before a pivot that has not carried yet (at most one a leg:
+    // only at its start, `reached == 0`).
     let mut pivoted: Option<(RestState, usize)> = None;
     while reached < m && !search.scene.is_goal(&cur.objects) {
         if need_grasp {
@@ -430,6 +433,13 @@ fn carry_episode(search: &mut Search, cur: &mut RestState, new: &mut Vec<EdgeSte
         }
     }
     Some(())
+}
+
+/// Whether object `t` lies right before the robot's push face: 2 cm further ahead, the robot
+/// would touch it.
+fn in_hand(search: &mut Search, cur: &RestState, t: usize) -> bool {
+    let ahead = cur.robot.compose(&Pose2::new(0.02, 0.0, 0.0));
+    matches!(search.sim.robot_contact(cur, &ahead), Contact::Object(i) if i == t)
 }
 
 /// Goes to a manipulation state for the waypoints after `reached`: for the furthest three of
@@ -564,6 +574,7 @@ fn follow(search: &mut Search, from: &RestState, route: &[Pose2]) -> Option<Vec<
 fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: usize, lag: bool, budget: &mut Budget, tried: &mut u32) -> Option<(Vec<EdgeStep>, usize)> {
     let t = episode.object;
     let o = cur.objects[t];
+    let scene = search.scene.clone();
     for shift in SHIFTS {
         for w in furthest_first(reached + 1, episode.waypoints.len()) {
             let point = episode.waypoints[w - 1];
@@ -578,7 +589,7 @@ fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: 
                     continue;
                 }
                 *tried += 1;
-                let ch = steer_chain(search, cur, &to, MOST_PER_LINE);
+                let ch = steer_line(search, cur, &to, MOST_PER_LINE, false);
                 let Some(mut chain) = ch else { continue };
                 let Some(mut end) = chain.last().map(|s| s.end.clone()) else { continue };
                 let tol = search.params.shortcut_tolerance;
@@ -586,25 +597,37 @@ fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: 
                 // A heavy object lags behind the grasp until it rests against the palm: one more
                 // line from where it came to rest carries it the rest of the way.
                 let lagging = off(end.objects[t]) > tol && off(end.objects[t]) < 0.5 * off(o);
+                let mut aim = to;
                 if lag && lagging && chain.len() + 1 < MOST_PER_LINE {
                     let again = carry_pose(&end, t, target, yaw);
                     if line_is_clear(search, &end, &again) {
-                        if let Some(more) = steer_chain(search, &end, &again, MOST_PER_LINE - chain.len()) {
+                        if let Some(more) = steer_line(search, &end, &again, MOST_PER_LINE - chain.len(), false) {
                             if let Some(s) = more.last() {
                                 end = s.end.clone();
                             }
                             chain.extend(more);
+                            aim = again;
                         }
                     }
+                }
+                // A target's last waypoint is its goal's centre: anywhere in the goal will do, off
+                // its edge (where carrying the next object could nudge it out).
+                let lands = |end: &RestState| {
+                    let p = end.objects[t];
+                    let in_goal = w == episode.waypoints.len() && scene.objects[t].goal.is_some_and(|g| g.center() == point && g.contains_within(p.x, p.y, tol));
+                    off(p) <= tol || in_goal || scene.is_goal(&end.objects)
+                };
+                // Only a line whose object falls short gets the robot's correcting line.
+                if !lands(&end) {
+                    if correct_line(search, &mut chain, &aim, MOST_PER_LINE).is_none() {
+                        continue;
+                    }
+                    end = chain.last().expect("a steered line").end.clone();
                 }
                 if knocks_out(search, cur, &end, t) {
                     continue;
                 }
-                let p = end.objects[t];
-                // A target's last waypoint is its goal's centre: anywhere in the goal will do, off
-                // its edge (where carrying the next object could nudge it out).
-                let in_goal = w == episode.waypoints.len() && search.scene.objects[t].goal.is_some_and(|g| g.center() == point && g.contains_within(p.x, p.y, tol));
-                if off(p) <= tol || in_goal || search.scene.is_goal(&end.objects) {
+                if lands(&end) {
                     return Some((chain, w));
                 }
             }
@@ -636,7 +659,8 @@ fn pivot(search: &mut Search, cur: &RestState, episode: &Episode, reached: usize
         return None;
     }
     *tried += 1;
-    let chain = steer_chain(search, cur, &to, MOST_PER_LINE)?;
+    // The turn need not end to the millimetre: the next line starts from where it rests.
+    let chain = steer_line(search, cur, &to, MOST_PER_LINE, false)?;
     let end = chain.last()?.end.objects[t];
     (end.position_distance(&o) <= search.params.shortcut_tolerance).then_some(chain)
 }
@@ -677,7 +701,7 @@ mod tests {
     }
 
     /// Calls `f` with a fresh search (simple guidance, seed 1) of `scene` and its start state.
-    fn with_search(scene: &str, f: impl FnOnce(&Search, &RestState)) {
+    fn with_search(scene: &str, f: impl FnOnce(&mut Search, &RestState)) {
         use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
         use crate::physics::MujocoPropagator;
         use crate::planner::{Guidance, PlannerParams};
@@ -688,9 +712,9 @@ mod tests {
         let params = PlannerParams::default();
         let stop = std::sync::atomic::AtomicBool::new(false);
         let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
-        let search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
+        let mut search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
         let start = search.tree.nodes[0].state.clone();
-        f(&search, &start);
+        f(&mut search, &start);
     }
 
     #[test]
@@ -825,6 +849,23 @@ mod tests {
         with_search("scenes/push_one.xml", |search, start| {
             let direct = straight_to_goals(search, start, &[Episode { object: 0, waypoints: vec![[0.0, 0.0]] }]);
             assert!(routed_to_goals(search, start, &direct).is_empty());
+        });
+    }
+
+    #[test]
+    fn a_carry_line_whose_object_lands_is_one_straight_line_without_a_correction() {
+        with_search("scenes/push_one.xml", |search, start| {
+            let episode = Episode { object: 0, waypoints: vec![[0.7, 0.0], [1.0, 0.0]] };
+            let mut budget = Budget::new(search, 1_000_000, 0.0);
+            let (mut cur, mut new, mut tried) = (start.clone(), Vec::new(), 0);
+            grasp(search, &mut cur, &mut new, &episode, 0, 0, &mut budget, &mut tried).expect("a grasp behind the box");
+            let (line, reached) = carry_step(search, &cur, &episode, 0, false, &mut budget, &mut tried).expect("a carry line");
+            assert_eq!(reached, 2, "the goal's centre, the furthest waypoint, in one line");
+            let end = &line.last().unwrap().end;
+            assert!(search.scene.is_goal(&end.objects), "{:?}", end.objects);
+            // The robot lags behind its command, more so with the box: a correcting action
+            // would have a control of its own.
+            assert!(line.len() >= 2 && line.iter().all(|s| s.action.ctrl == line[0].action.ctrl), "{:?}", line.iter().map(|s| s.action.ctrl).collect::<Vec<_>>());
         });
     }
 

@@ -221,8 +221,7 @@ pub(crate) fn steer_chain(search: &mut Search, state: &RestState, to: &crate::ge
 /// [`steer_chain`], with the correcting line only when `correct` (a pose passed on the way
 /// need not be hit to the millimetre).
 pub(crate) fn steer_line(search: &mut Search, state: &RestState, to: &crate::geometry::Pose2, most: usize, correct: bool) -> Option<Vec<EdgeStep>> {
-    let unbounded = u32::MAX;
-    let commands = super::context::steer(&state.robot, to, &search.limits, unbounded);
+    let commands = super::context::steer(&state.robot, to, &search.limits, u32::MAX);
     if commands.len() >= most {
         return None;
     }
@@ -233,18 +232,33 @@ pub(crate) fn steer_line(search: &mut Search, state: &RestState, to: &crate::geo
         at = s.end.clone();
         chain.push(s);
     }
-    let off = at.robot.position_distance(to) > STEER_REACH.0 || crate::geometry::wrap_angle(at.robot.yaw - to.yaw).abs() > STEER_REACH.1;
-    if correct && off && !chain.is_empty() {
-        let correction = super::context::steer(&at.robot, to, &search.limits, unbounded);
-        if chain.len() + correction.len() < most {
-            for command in correction {
-                let s = step(search, &at, command, ActionKind::Transit)?;
-                at = s.end.clone();
-                chain.push(s);
-            }
-        }
+    if correct {
+        correct_line(search, &mut chain, to, most)?;
     }
     Some(chain)
+}
+
+/// Adds to a steered line (`chain`, not empty) the correcting line from where the robot came
+/// to rest to `to`, when it rests further than `STEER_REACH` from it and the chain stays under
+/// `most` actions. `None` when a correcting action is invalid. A carry line asks for this only
+/// when its object falls short: where it lands anyway, the robot's last millimetres are not
+/// worth an action.
+pub(crate) fn correct_line(search: &mut Search, chain: &mut Vec<EdgeStep>, to: &crate::geometry::Pose2, most: usize) -> Option<()> {
+    let Some(last) = chain.last() else { return Some(()) };
+    let mut at = last.end.clone();
+    let off = at.robot.position_distance(to) > STEER_REACH.0 || crate::geometry::wrap_angle(at.robot.yaw - to.yaw).abs() > STEER_REACH.1;
+    if !off {
+        return Some(());
+    }
+    let correction = super::context::steer(&at.robot, to, &search.limits, u32::MAX);
+    if chain.len() + correction.len() < most {
+        for command in correction {
+            let s = step(search, &at, command, ActionKind::Transit)?;
+            at = s.end.clone();
+            chain.push(s);
+        }
+    }
+    Some(())
 }
 
 /// What shortcutting did (a plan's `stats`).

@@ -190,13 +190,12 @@ fn grid_path(world: &World, from: [f64; 2], to: [f64; 2]) -> Option<Vec<[f64; 2]
             }
             cells.reverse();
             // The end cells stand for the ends themselves.
-            let mut path: Vec<[f64; 2]> = cells.into_iter().map(point).collect();
-            path[0] = from;
-            path.push(to);
-            path.remove(path.len() - 2);
-            if path.len() < 2 {
-                path = vec![from, to];
+            if cells.len() < 2 {
+                return Some(vec![from, to]);
             }
+            let mut path: Vec<[f64; 2]> = cells.into_iter().map(point).collect();
+            let last = path.len() - 1;
+            (path[0], path[last]) = (from, to);
             return Some(path);
         }
         expansions += 1;
