@@ -21,14 +21,35 @@ fn read_json(path: &Path) -> Value {
 /// The box of push_one after a transit to it and then `push` (vx, vy, vyaw, seconds), in an
 /// engine: (x, y, yaw).
 fn box_after(engine: EngineKind, push: [f64; 4]) -> [f64; 3] {
-    let loaded = nudge::open_scene(&repo().join("scenes/push_one.xml"), &PhysicsOverrides::default()).unwrap();
+    object_after("scenes/push_one.xml", 0, engine, [0.3, 0.0, 0.0, 1.0], push)
+}
+
+/// Object `object` of a scene after the actions `approach` and `push` (vx, vy, vyaw, seconds)
+/// from the start, in an engine: (x, y, yaw).
+fn object_after(scene: &str, object: usize, engine: EngineKind, approach: [f64; 4], push: [f64; 4]) -> [f64; 3] {
+    let loaded = nudge::open_scene(&repo().join(scene), &PhysicsOverrides::default()).unwrap();
     let scene = loaded.scene.clone();
     let mut sim = open_engine(engine, &loaded, &PhysicsOverrides::default(), PropagationSettings::default()).unwrap();
     let start = sim.start_state(&scene, &scene.start_qpos);
-    let approach = sim.propagate(&start, &Action::from_duration([0.3, 0.0, 0.0], 1.0, scene.timestep)).outcome.unwrap();
-    let end = sim.propagate(&approach, &Action::from_duration([push[0], push[1], push[2]], push[3], scene.timestep)).outcome.unwrap();
-    let b = end.objects[0];
+    let act = |a: [f64; 4]| Action::from_duration([a[0], a[1], a[2]], a[3], scene.timestep);
+    let near = sim.propagate(&start, &act(approach)).outcome.unwrap();
+    let end = sim.propagate(&near, &act(push)).outcome.unwrap();
+    let b = end.objects[object];
     [b.x, b.y, b.yaw]
+}
+
+/// Mesh geoms (inline vertices) load in rapier as their convex hulls, as MuJoCo collides with
+/// them: the claw (a mesh robot) pushing the C-shaped letter of the paper's ABC (mesh pieces)
+/// 7.7 cm ends within 1.5 cm and 0.03 rad in the two engines, the tolerance of the box above
+/// (measured: 1.8 mm and 0.007 rad).
+#[test]
+fn mesh_robot_and_mesh_object_push_alike_in_both_engines() {
+    let (approach, push) = ([0.3, 0.0, 0.0, 5.0 / 3.0], [0.0, 0.3, 0.0, 1.5]);
+    let (m, r) = (object_after("scenes/paper/abc.xml", 0, EngineKind::Mujoco, approach, push), object_after("scenes/paper/abc.xml", 0, EngineKind::Rapier, approach, push));
+    assert!((m[1] - 0.45).abs() > 0.05, "the push must move the letter ({m:?})");
+    let position = ((m[0] - r[0]).powi(2) + (m[1] - r[1]).powi(2)).sqrt();
+    let yaw = nudge::geometry::wrap_angle(m[2] - r[2]).abs();
+    assert!(position < 0.015 && yaw < 0.03, "MuJoCo {m:?}, rapier {r:?}: {position:.4} m, {yaw:.4} rad");
 }
 
 /// README "Engines": pushes without turning end within 1.5 cm and 0.03 rad of each other in the
@@ -124,8 +145,14 @@ fn bad_engine_input_exits_2_with_one_line() {
     let t = TempDir::with_scenes("engine-errors");
     assert_bad_input(&nudge(&t, &["plan", "scenes/push_one.xml", "--engine", "bullet", "--out", "p.json"]), &["--engine bullet", "unknown engine", "mujoco or rapier"], "unknown engine");
     assert_bad_input(&nudge(&t, &["crosscheck", "x.json", "--against", "ode"]), &["--against ode", "unknown engine"], "unknown --against");
-    // A robot rapier3d-mjcf cannot build (the spatula's blade is a mesh): named, not dropped.
-    assert_bad_input(&nudge(&t, &["simulate", "scenes/push_urdf.xml", "--engine", "rapier", "--action", "0.1,0,0,0.1", "--out", "s.json"]), &["push_urdf.xml", "rapier cannot load body 'robot'"], "mesh robot in rapier");
+    // A geom the bridge cannot build (a mesh read from a file): named, not dropped.
+    let scene = std::fs::read_to_string(t.join("scenes/push_one.xml")).unwrap();
+    let scene = scene
+        .replace("<worldbody>", "<asset><mesh name=\"rock\" file=\"../mjcf/robots/urdf/meshes/spatula_blade.stl\"/></asset>\n  <worldbody>")
+        .replace("<include file=\"../mjcf/robots/gripper.xml\"/>", "<include file=\"../mjcf/robots/gripper.xml\"/>\n    <geom name=\"rock\" class=\"wall\" type=\"mesh\" mesh=\"rock\" pos=\"0.8 0.4 0.03\"/>");
+    std::fs::write(t.join("scenes/file_mesh.xml"), scene).unwrap();
+    assert_eq!(nudge(&t, &["inspect", "scenes/file_mesh.xml"]).code, 0, "MuJoCo loads the scene");
+    assert_bad_input(&nudge(&t, &["simulate", "scenes/file_mesh.xml", "--engine", "rapier", "--action", "0.1,0,0,0.1", "--out", "s.json"]), &["file_mesh.xml", "rapier cannot load 'rock'", "spatula_blade.stl", "inline vertex= data only"], "a mesh file in rapier");
     assert!(!t.join("s.json").exists());
     assert_bad_input(&nudge(&t, &["plan", "scenes/push_one.xml", "--engine", "rapier", "--cone", "elliptic", "--out", "p.json"]), &["--cone elliptic", "rapier has no counterpart"], "MuJoCo override in rapier");
 }
@@ -203,7 +230,6 @@ fn crosscheck_pushes_refuses_bad_input_with_one_line() {
     assert_bad_input(&nudge(&t, &["crosscheck", "pushes", "--robot", "mjcf/robots/gripper.xml", "--samples", "0"]), &["--samples", "at least 1"], "no samples");
     assert_bad_input(&pushes(&["--robot", "mjcf/robots/gripper.xml", "--against", "ode"]), &["--against ode", "unknown engine"], "unknown engine");
     assert_bad_input(&pushes(&["--robot", "mjcf/robots/gripper.xml", "--cone", "elliptic"]), &["--cone elliptic", "rapier has no counterpart"], "MuJoCo flag with rapier");
-    assert_bad_input(&pushes(&["--robot", "mjcf/robots/claw.xml"]), &["mjcf/robots/claw.xml", "rapier cannot load body 'robot'"], "a mesh robot in rapier");
     assert_bad_input(&pushes(&["--robot", "mjcf/robots/gripper.xml", "--against", "mujoco", "--object-friction", "box=0.3"]), &["--object-friction", "'box'"], "an object the world does not have");
 }
 

@@ -76,4 +76,9 @@ pub struct TrialRecord {
     /// written before the field existed). The name is older than the `--param` part.
     #[serde(default)]
     pub physics: String,
+    /// Whether the wall-clock safety cap `shortcut_time_s` ended shortcutting. When it did, the
+    /// plan's length depends on the machine and its load (false in records written before the
+    /// field existed).
+    #[serde(default)]
+    pub shortcut_wall_cap_hit: bool,
 }

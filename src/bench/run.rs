@@ -167,6 +167,7 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
         physics_share: if s.planning_time_s > 0.0 { (s.physics_time_s / s.planning_time_s).min(1.0) } else { 0.0 },
         exit_reason: s.stop_reason,
         physics: plan.physics.clone(),
+        shortcut_wall_cap_hit: s.shortcut.wall_cap_hit,
     })
 }
 

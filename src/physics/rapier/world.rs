@@ -15,6 +15,9 @@
 use super::super::EngineError;
 use crate::scene::{ObjectJoints, Scene};
 use rapier3d::prelude::*;
+use rapier3d_mjcf::mjcf_rs::body::{Geom, GeomType};
+use rapier3d_mjcf::mjcf_rs::compiler::InertiaFromGeom;
+use rapier3d_mjcf::mjcf_rs::{Model as MjcfModel, Pose as MjcfPose};
 use rapier3d_mjcf::{MjcfLoaderOptions, MjcfRobot};
 use std::collections::HashMap;
 
@@ -81,6 +84,46 @@ impl PhysicsHooks for PriorityFriction {
     }
 }
 
+/// A geom as load errors and obstacle labels name it: `geom 'wall_a'`, or by its body.
+fn geom_label(g: &Geom, body: &str) -> String {
+    match &g.name {
+        Some(name) => format!("'{name}'"),
+        None => format!("an unnamed geom of body '{body}'"),
+    }
+}
+
+/// The collider of a mesh geom: the convex hull of its mesh's inline vertices (scaled), at the
+/// geom's pose, with the geom's mass when the body's inertia comes from its geoms (else none:
+/// the body's `<inertial>` holds it), its friction and its contact bits as the loader sets them.
+///
+/// # Errors
+/// What keeps the hull from being built, for the caller to name the geom: a mesh read from a
+/// file (the bridge has no mesh-file reader), a reference pose, vertices that span no volume.
+fn mesh_collider(model: &MjcfModel, g: &Geom, geom_mass: bool) -> Result<Collider, String> {
+    let name = g.mesh.as_deref().ok_or("a mesh geom without a mesh= attribute")?;
+    let mesh = model.assets.mesh(name).ok_or_else(|| format!("mesh '{name}' is not declared in <asset>"))?;
+    let Some(vertices) = &mesh.inline_vertices else {
+        return Err(format!("mesh '{name}' is read from the file '{}'; the rapier bridge builds meshes given by inline vertex= data only", mesh.file.as_deref().unwrap_or("")));
+    };
+    if mesh.refpose != MjcfPose::IDENTITY {
+        return Err(format!("mesh '{name}' has a reference pose (refpos/refquat), which the rapier bridge does not apply"));
+    }
+    let points: Vec<Vector> = vertices.chunks_exact(3).map(|p| Vector::new((p[0] * mesh.scale[0]) as Real, (p[1] * mesh.scale[1]) as Real, (p[2] * mesh.scale[2]) as Real)).collect();
+    let shape = SharedShape::convex_hull(&points).ok_or_else(|| format!("the {} vertices of mesh '{name}' span no volume", points.len()))?;
+    let bits = Group::from(g.contype | g.conaffinity);
+    let builder = ColliderBuilder::new(shape)
+        .position(Pose::from(g.pose))
+        .friction(g.friction[0] as Real)
+        .collision_groups(InteractionGroups::all().with_memberships(bits).with_filter(bits))
+        .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS | ActiveHooks::MODIFY_SOLVER_CONTACTS);
+    let builder = match (geom_mass, g.mass) {
+        (false, _) => builder.density(0.0),
+        (true, Some(mass)) => builder.mass(mass as Real),
+        (true, None) => builder.density(g.density.unwrap_or(model.compiler.inertia_density) as Real),
+    };
+    Ok(builder.build())
+}
+
 fn load_error(scene: &Scene, element: impl Into<String>, message: impl Into<String>) -> EngineError {
     EngineError::RapierLoad { path: scene.path.clone(), element: element.into(), message: message.into() }
 }
@@ -89,9 +132,9 @@ impl World {
     /// Loads `scene`'s file with `rapier3d-mjcf` (plane geoms included: they are the floor).
     ///
     /// # Errors
-    /// [`EngineError::RapierLoad`] when the loader refuses the file, or drops a colliding geom
-    /// it cannot represent (a mesh, say), or the scene has bodies the bridge does not map
-    /// (child bodies of the robot or of an object).
+    /// [`EngineError::RapierLoad`] when the loader refuses the file, or a colliding geom has no
+    /// rapier collider (a mesh read from a file, a heightfield), or the scene has bodies the
+    /// bridge does not map (child bodies of the robot or of an object).
     pub fn load(scene: &Scene) -> Result<World, EngineError> {
         let options = MjcfLoaderOptions { skip_plane_geoms: false, ..Default::default() };
         let xml = super::include::expand(&scene.path)?;
@@ -115,7 +158,6 @@ impl World {
         if !robot.contact_excludes.is_empty() {
             return Err(load_error(scene, "<contact><exclude>", "contact excludes are not supported by the rapier bridge"));
         }
-        let geom_names: HashMap<(usize, usize), &String> = robot.geom_name_to_collider.iter().map(|(name, &at)| (at, name)).collect();
         // Which MJCF bodies are the robot's and the objects' subtrees (their child bodies would
         // need the welds the bridge does not build).
         let names: Vec<Option<String>> = robot.bodies.iter().map(|b| b.name.clone()).collect();
@@ -150,24 +192,37 @@ impl World {
             };
             let origin = *rb.position();
             let handle = bodies.insert(rb);
-            // The loader makes one collider per colliding geom of the body, in the body's order.
-            let colliding: Vec<&rapier3d_mjcf::mjcf_rs::body::Geom> = model.bodies[body.mjcf_body_id].body.geoms.iter().filter(|g| g.contype != 0 || g.conaffinity != 0).collect();
-            for (k, mut c) in body.colliders.into_iter().enumerate() {
+            // The loader makes one collider per colliding geom of the body, in the body's order,
+            // except for meshes: without its mesh-loader features it drops every one. MuJoCo
+            // collides with a mesh's convex hull, so the bridge builds that hull itself.
+            let entry = &model.bodies[body.mjcf_body_id];
+            let colliding: Vec<&Geom> = entry.body.geoms.iter().filter(|g| g.contype != 0 || g.conaffinity != 0).collect();
+            let geom_mass = match model.compiler.inertia_from_geom {
+                InertiaFromGeom::True => true,
+                InertiaFromGeom::Auto => entry.body.inertial.is_none(),
+                InertiaFromGeom::False => false,
+            };
+            let mut loaded = body.colliders.into_iter();
+            for g in colliding {
+                let c = if g.type_ == GeomType::Mesh {
+                    mesh_collider(&model, g, geom_mass).map_err(|message| load_error(scene, geom_label(g, &label), message))?
+                } else if matches!(g.type_, GeomType::Hfield | GeomType::Sdf) {
+                    return Err(load_error(scene, geom_label(g, &label), "heightfield and SDF geoms have no rapier counterpart in the bridge"));
+                } else {
+                    let Some(c) = loaded.next() else { break };
+                    c
+                };
+                let mut c = c;
                 c.set_friction_combine_rule(CoefficientCombineRule::Max);
                 c.set_restitution(0.0);
                 c.set_restitution_combine_rule(CoefficientCombineRule::Min);
                 let is_plane = c.shape().as_halfspace().is_some();
                 let h = colliders.insert_with_parent(c, handle, &mut bodies);
-                if let Some(g) = colliding.get(k) {
-                    friction.geoms.insert(h, (g.priority, g.friction[0] as Real));
-                }
+                friction.geoms.insert(h, (g.priority, g.friction[0] as Real));
                 let role = match role_of_body {
                     Role::Floor if is_plane => Role::Floor,
                     Role::Floor => {
-                        obstacle_labels.push(match geom_names.get(&(index, k)) {
-                            Some(name) => format!("'{name}'"),
-                            None => format!("an unnamed geom of body '{label}'"),
-                        });
+                        obstacle_labels.push(geom_label(g, &label));
                         obstacle_colliders.push(h);
                         Role::Obstacle(obstacle_labels.len() - 1)
                     }
