@@ -84,7 +84,7 @@ impl PhysicsHooks for PriorityFriction {
     }
 }
 
-/// A geom as load errors and obstacle labels name it: `geom 'wall_a'`, or by its body.
+/// A geom as load errors and obstacle labels name it: `'wall_a'`, or by its body when unnamed.
 fn geom_label(g: &Geom, body: &str) -> String {
     match &g.name {
         Some(name) => format!("'{name}'"),
@@ -204,7 +204,7 @@ impl World {
             };
             let mut loaded = body.colliders.into_iter();
             for g in colliding {
-                let c = if g.type_ == GeomType::Mesh {
+                let mut c = if g.type_ == GeomType::Mesh {
                     mesh_collider(&model, g, geom_mass).map_err(|message| load_error(scene, geom_label(g, &label), message))?
                 } else if matches!(g.type_, GeomType::Hfield | GeomType::Sdf) {
                     return Err(load_error(scene, geom_label(g, &label), "heightfield and SDF geoms have no rapier counterpart in the bridge"));
@@ -212,7 +212,6 @@ impl World {
                     let Some(c) = loaded.next() else { break };
                     c
                 };
-                let mut c = c;
                 c.set_friction_combine_rule(CoefficientCombineRule::Max);
                 c.set_restitution(0.0);
                 c.set_restitution_combine_rule(CoefficientCombineRule::Min);
