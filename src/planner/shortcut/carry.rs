@@ -618,16 +618,18 @@ fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: 
                     off(p) <= tol || in_goal || scene.is_goal(&end.objects)
                 };
                 // Only a line whose object falls short gets the robot's correcting line.
-                if !lands(&end) {
+                let mut landed = lands(&end);
+                if !landed {
                     if correct_line(search, &mut chain, &aim, MOST_PER_LINE).is_none() {
                         continue;
                     }
                     end = chain.last().expect("a steered line").end.clone();
+                    landed = lands(&end);
                 }
                 if knocks_out(search, cur, &end, t) {
                     continue;
                 }
-                if lands(&end) {
+                if landed {
                     return Some((chain, w));
                 }
             }
