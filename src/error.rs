@@ -17,6 +17,7 @@ pub enum Error {
     Engine(#[from] crate::physics::EngineError),
     #[error(transparent)]
     Render(#[from] crate::render::RenderError),
+    #[cfg(feature = "mujoco")]
     #[error(transparent)]
     Datagen(#[from] crate::datagen::DatagenError),
     #[error(transparent)]

@@ -4,8 +4,13 @@
 //! Architecture: [`scene`] reads MJCF scenes, [`physics`] propagates actions to rest states,
 //! [`plan`] reads, writes and replays plan files.
 
+// What needs a scene loaded through MuJoCo (the `mujoco` feature, on by default) is gated by
+// whole modules and items; without it the rest builds and its unit tests run with no physics
+// library (docs/development.md).
 pub mod bench;
+#[cfg(feature = "mujoco")]
 pub mod crosscheck;
+#[cfg(feature = "mujoco")]
 pub mod datagen;
 pub mod error;
 pub mod files;
@@ -21,16 +26,14 @@ pub mod shard;
 
 pub use error::Error;
 
-use physics::PhysicsOverrides;
-use scene::{LoadedScene, SceneError};
-use std::path::Path;
-use std::sync::Arc;
-
 /// Loads a scene and applies contact-model overrides to its compiled model.
 ///
 /// # Errors
 /// Scene errors (file, compile, conventions) and override errors (bad values, unknown object).
-pub fn open_scene(path: &Path, overrides: &PhysicsOverrides) -> Result<LoadedScene, Error> {
+#[cfg(feature = "mujoco")]
+pub fn open_scene(path: &std::path::Path, overrides: &physics::PhysicsOverrides) -> Result<scene::LoadedScene, Error> {
+    use scene::{LoadedScene, SceneError};
+    use std::sync::Arc;
     let loaded = scene::load(path)?;
     if overrides.is_empty() {
         return Ok(loaded);

@@ -174,6 +174,7 @@ fn normalize_relative(p: &Path) -> PathBuf {
     parts.iter().map(|c| c.as_os_str()).collect()
 }
 
+#[cfg(feature = "mujoco")]
 pub use crate::physics::mujoco_version;
 
 impl PlanAction {
@@ -190,6 +191,8 @@ impl PlanAction {
     }
 }
 
+// Making a new plan names the linked MuJoCo (and the engine's version).
+#[cfg(feature = "mujoco")]
 impl Plan {
     /// A plan of no actions yet for `scene`, to be written to `out`: the fields that say where
     /// it comes from are filled (the scene's sha256 and those of every file it includes), the
@@ -235,7 +238,9 @@ impl Plan {
         self.engine_version = (!engine.is_default()).then(|| engine.version());
         self
     }
+}
 
+impl Plan {
     /// Checks that `engine` is the one that made the plan (exact replays need it).
     pub fn check_engine(&self, plan_path: &Path, engine: EngineKind) -> Result<(), PlanError> {
         if self.engine != engine {

@@ -2,6 +2,7 @@
 //! [`Policy`] of robot actions, both conditioned on the object's physical properties.
 //! [`simple`] holds the paper's hand-made pair; learned ones plug into the same traits.
 
+#[cfg(feature = "mujoco")]
 pub mod eval;
 pub mod onnx;
 pub mod simple;

@@ -1,9 +1,13 @@
 //! Which engine runs a scene, and what the commands need of it besides propagation.
 
-use super::{MujocoPropagator, PhysicsOverrides, PropagationSettings, Propagator, RestState};
-use crate::scene::LoadedScene;
+use super::{PropagationSettings, Propagator, RestState};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
+
+#[cfg(feature = "mujoco")]
+mod open;
+#[cfg(feature = "mujoco")]
+pub use open::{mujoco_engine, open_engine};
 
 /// A physics engine nudge can simulate a scene in. Plans name the one that made them
 /// (`"engine"`, absent for MuJoCo so that older plans stay valid).
@@ -28,14 +32,6 @@ impl EngineKind {
 
     pub fn from_name(name: &str) -> Option<EngineKind> {
         EngineKind::ALL.into_iter().find(|e| e.name() == name)
-    }
-
-    /// The version of the engine this nudge is built with (a plan's `engine_version`).
-    pub fn version(self) -> String {
-        match self {
-            EngineKind::Mujoco => super::mujoco_version(),
-            EngineKind::Rapier => super::rapier::RAPIER_VERSION.to_string(),
-        }
     }
 
     /// Whether this is the default engine (a plan then leaves the field out).
@@ -82,29 +78,6 @@ pub trait Engine: Propagator + Send {
 
     /// The (object, obstacle) pairs in contact at `state`.
     fn object_obstacle_contacts(&mut self, state: &RestState) -> Vec<(String, String)>;
-}
-
-/// The MuJoCo engine for `loaded`: every scene that loads runs in it (training data and the
-/// guidance evaluation are made in it).
-pub fn mujoco_engine(loaded: &LoadedScene, settings: PropagationSettings) -> Box<dyn Engine> {
-    Box::new(MujocoPropagator::new(loaded, settings))
-}
-
-/// An engine of `kind` for `loaded`, whose model already carries `overrides` (MuJoCo applies
-/// them to the compiled model; rapier runs the scene's own contact model and refuses them).
-///
-/// # Errors
-/// [`EngineError`] when rapier cannot load the scene or an override has no rapier counterpart.
-pub fn open_engine(kind: EngineKind, loaded: &LoadedScene, overrides: &PhysicsOverrides, settings: PropagationSettings) -> Result<Box<dyn Engine>, EngineError> {
-    match kind {
-        EngineKind::Mujoco => Ok(mujoco_engine(loaded, settings)),
-        EngineKind::Rapier => {
-            if let Some(flag) = overrides.flags().into_iter().next() {
-                return Err(EngineError::UnsupportedOverride { flag });
-            }
-            Ok(Box::new(super::rapier::RapierPropagator::new(&loaded.scene, settings)?))
-        }
-    }
 }
 
 #[cfg(test)]

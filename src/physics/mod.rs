@@ -4,12 +4,20 @@
 //! that names an engine's types; everything else holds a `dyn Propagator` or a `dyn Engine`.
 
 mod engine;
-mod mujoco;
 pub mod overrides;
+// The engines themselves, and opening them on a loaded scene (rapier reads the scene's MJCF
+// with MuJoCo's help, so both come with the `mujoco` feature).
+#[cfg(feature = "mujoco")]
+mod mujoco;
+#[cfg(feature = "mujoco")]
 mod rapier;
 
-pub use self::engine::{mujoco_engine, open_engine, Engine, EngineError, EngineKind};
+pub use self::engine::{Engine, EngineError, EngineKind};
+#[cfg(feature = "mujoco")]
+pub use self::engine::{mujoco_engine, open_engine};
+#[cfg(feature = "mujoco")]
 pub use self::mujoco::{mujoco_version, MujocoPropagator};
+#[cfg(feature = "mujoco")]
 pub use self::rapier::{RapierPropagator, RAPIER_VERSION};
 pub use overrides::{OverrideError, PhysicsOverrides};
 

@@ -1,6 +1,7 @@
 //! End-to-end tests of the public render API on the shipped scenes.
 
 use super::*;
+use crate::scene::LoadedScene;
 use crate::physics::{Action, MujocoPropagator, PropagationSettings, Propagator};
 use crate::plan::{self, ActionKind, PlanAction};
 use std::path::PathBuf;

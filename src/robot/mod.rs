@@ -6,8 +6,10 @@ mod error;
 pub mod mesh;
 mod package;
 pub mod urdf;
+#[cfg(feature = "mujoco")]
 pub mod writer;
 
 pub use error::RobotError;
 pub use urdf::{Geom, Inertial, Link, RigidRobot, Shape};
+#[cfg(feature = "mujoco")]
 pub use writer::{ImportSettings, Written};

@@ -23,9 +23,3 @@ pub enum SceneError {
     #[error("{path}: {element}: {rule}")]
     Convention { path: PathBuf, element: String, rule: String },
 }
-
-impl SceneError {
-    pub(crate) fn convention(path: &std::path::Path, element: impl Into<String>, rule: impl Into<String>) -> Self {
-        SceneError::Convention { path: path.to_path_buf(), element: element.into(), rule: rule.into() }
-    }
-}

@@ -702,23 +702,6 @@ mod tests {
         EdgeStep { action: Action { ctrl: [0.0; 3], push_steps: 1 }, kind: ActionKind::Transit, settle_steps: 0, end }
     }
 
-    /// Calls `f` with a fresh search (simple guidance, seed 1) of `scene` and its start state.
-    fn with_search(scene: &str, f: impl FnOnce(&mut Search, &RestState)) {
-        use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
-        use crate::physics::MujocoPropagator;
-        use crate::planner::{Guidance, PlannerParams};
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let loaded = crate::open_scene(&root.join(scene), &Default::default()).unwrap();
-        let mut sim = MujocoPropagator::new(&loaded, Default::default());
-        let (mut generator, mut policy) = (SimpleGenerator::new(loaded.scene.robot.push_face), SimplePolicy);
-        let params = PlannerParams::default();
-        let stop = std::sync::atomic::AtomicBool::new(false);
-        let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
-        let mut search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
-        let start = search.tree.nodes[0].state.clone();
-        f(&mut search, &start);
-    }
-
     #[test]
     fn episodes_follow_the_object_that_moves_and_skip_transits_and_nudges() {
         let start = state([0.0, 0.0], &[[0.1, 0.0], [1.0, 1.0]]);
@@ -747,26 +730,6 @@ mod tests {
     }
 
     #[test]
-    fn targets_are_carried_before_the_ones_whose_goals_lie_on_their_way() {
-        with_search("scenes/abc.xml", |search, start| {
-            // abc: cylinder_b's goal lies on the straight paths of box_a and wide_box_c, so it goes last.
-            let e = |object: usize| Episode { object, waypoints: vec![[0.0, 0.0]] };
-            let order = |episodes: Vec<Episode>| dependency_order(search, start, &episodes).iter().map(|e| e.object).collect::<Vec<_>>();
-            assert_eq!(order(vec![e(1), e(0), e(2)]), vec![0, 2, 1]);
-            assert_eq!(order(vec![e(2), e(1), e(0)]), vec![2, 0, 1]);
-            // The straight episodes go to the goal in waypoints at most STRAIGHT_SPACING apart.
-            let direct = straight_to_goals(search, start, &[e(0)]);
-            let w = &direct[0].waypoints;
-            assert_eq!(*w.last().unwrap(), search.scene.objects[0].goal.unwrap().center());
-            let mut from = [start.objects[0].x, start.objects[0].y];
-            for p in w {
-                assert!((p[0] - from[0]).hypot(p[1] - from[1]) <= STRAIGHT_SPACING + 1e-12);
-                from = *p;
-            }
-        });
-    }
-
-    #[test]
     fn an_obstacle_across_the_way_is_measured_along_and_across_the_path() {
         // A bar 0.05 x 0.46 m standing across a path along +x, 1 m ahead, centred on it.
         let bar = Pose2::new(1.0, 0.25, 0.0);
@@ -785,97 +748,6 @@ mod tests {
     }
 
     #[test]
-    fn a_target_goes_through_a_movable_obstacle_off_centre_or_the_obstacle_goes_off_the_way() {
-        with_search("scenes/movable_wall.xml", |search, start| {
-            let (boxed, wall) = (0, 1);
-            // The search's plan moved the wall too: its episode is left out, the box moves it.
-            let plan = vec![Episode { object: wall, waypoints: vec![[1.05, 0.25]] }, Episode { object: boxed, waypoints: vec![[0.5, 0.3]] }];
-            let direct = straight_to_goals(search, start, &plan);
-            for side in [1.0, -1.0] {
-                let through = through_obstacles_off_centre(search, start, &direct, side);
-                assert_eq!(through.len(), 1, "{through:?}");
-                let w = &through[0].waypoints;
-                assert_eq!(*w.last().unwrap(), search.scene.objects[boxed].goal.unwrap().center());
-                // Before and past the wall (x 0.975..1.025) the box is a quarter of the wall's
-                // length (0.46 m) off its centre line, on the side asked for.
-                let near_wall: Vec<&[f64; 2]> = w.iter().filter(|p| (0.8..=1.2).contains(&p[0])).collect();
-                assert!(!near_wall.is_empty(), "{w:?}");
-                for p in near_wall {
-                    assert!((p[1] - (0.25 + side * 0.115)).abs() < 1e-9, "{p:?}");
-                }
-                let mut from = [start.objects[boxed].x, start.objects[boxed].y];
-                for p in w {
-                    assert!((p[0] - from[0]).hypot(p[1] - from[1]) <= STRAIGHT_SPACING + 1e-12);
-                    from = *p;
-                }
-            }
-            // Off the way: the wall first, straight across the box's path to clear it by CLEARANCE
-            // (the nearer side; both are 0.41 m away, and the first is taken), then the box.
-            let off = off_the_way_objects(&obstacles_off_the_way(search, start, &direct));
-            assert_eq!(off, vec![wall, boxed]);
-            let moved = *obstacles_off_the_way(search, start, &direct)[0].waypoints.last().unwrap();
-            assert!((moved[0] - 1.0).abs() < 1e-9 && ((moved[1] - 0.25).abs() - (CLEARANCE + 0.03 + 0.23)).abs() < 1e-9, "{moved:?}");
-            // With no target in the order, nothing is in anyone's way.
-            let only_wall = [Episode { object: wall, waypoints: vec![[1.05, 0.25]] }];
-            assert!(through_obstacles_off_centre(search, start, &only_wall, 1.0).is_empty());
-            assert!(obstacles_off_the_way(search, start, &only_wall).is_empty());
-        });
-    }
-
-    #[test]
-    fn targets_whose_straight_way_is_blocked_get_routes_of_their_own_one_episode_a_leg() {
-        with_search("scenes/dual_slalom.xml", |search, start| {
-            let (boxed, cylinder) = (0, 1);
-            let e = |object: usize| Episode { object, waypoints: vec![[0.0, 0.0]] };
-            // The cylinder comes first in the direct order; the box, nearer the robot, goes first.
-            let direct = straight_to_goals(search, start, &[e(cylinder), e(boxed)]);
-            let routed = routed_to_goals(search, start, &direct);
-            let objects: Vec<usize> = routed.iter().map(|e| e.object).collect();
-            let legs_of = |t: usize| objects.iter().filter(|&&o| o == t).count();
-            assert_eq!(objects[0], boxed, "{objects:?}");
-            assert!(legs_of(boxed) >= 3 && legs_of(cylinder) >= 3, "two walls to pass, each: {objects:?}");
-            assert!(objects.windows(2).filter(|w| w[0] != w[1]).count() == 1, "each object's legs in one run: {objects:?}");
-            // Each object's last leg ends at its goal's centre, and every leg is cut into pieces
-            // at most STRAIGHT_SPACING long.
-            for t in [boxed, cylinder] {
-                let legs: Vec<&Episode> = routed.iter().filter(|e| e.object == t).collect();
-                assert_eq!(*legs.last().unwrap().waypoints.last().unwrap(), search.scene.objects[t].goal.unwrap().center());
-                let mut from = [start.objects[t].x, start.objects[t].y];
-                for p in legs.iter().flat_map(|e| e.waypoints.iter()) {
-                    assert!((p[0] - from[0]).hypot(p[1] - from[1]) <= STRAIGHT_SPACING + 1e-12);
-                    from = *p;
-                }
-            }
-        });
-        // On an open table every way is straight: no routed order.
-        with_search("scenes/push_one.xml", |search, start| {
-            let direct = straight_to_goals(search, start, &[Episode { object: 0, waypoints: vec![[0.0, 0.0]] }]);
-            assert!(routed_to_goals(search, start, &direct).is_empty());
-        });
-    }
-
-    #[test]
-    fn a_carry_line_whose_object_lands_is_one_straight_line_without_a_correction() {
-        with_search("scenes/push_one.xml", |search, start| {
-            let episode = Episode { object: 0, waypoints: vec![[0.7, 0.0], [1.0, 0.0]] };
-            let mut budget = Budget::new(search, 1_000_000, 0.0);
-            let (mut cur, mut new, mut tried) = (start.clone(), Vec::new(), 0);
-            grasp(search, &mut cur, &mut new, &episode, 0, 0, &mut budget, &mut tried).expect("a grasp behind the box");
-            let (line, reached) = carry_step(search, &cur, &episode, 0, false, &mut budget, &mut tried).expect("a carry line");
-            assert_eq!(reached, 2, "the goal's centre, the furthest waypoint, in one line");
-            let end = &line.last().unwrap().end;
-            assert!(search.scene.is_goal(&end.objects), "{:?}", end.objects);
-            // The robot lags behind its command, more so with the box: a correcting action
-            // would have a control of its own.
-            assert!(line.len() >= 2 && line.iter().all(|s| s.action.ctrl == line[0].action.ctrl), "{:?}", line.iter().map(|s| s.action.ctrl).collect::<Vec<_>>());
-        });
-    }
-
-    fn off_the_way_objects(order: &[Episode]) -> Vec<usize> {
-        order.iter().map(|e| e.object).collect()
-    }
-
-    #[test]
     fn the_carry_pose_keeps_the_object_where_it_is_relative_to_the_robot() {
         let mut cur = state([1.0, 1.0], &[[1.1, 1.0]]);
         cur.robot.yaw = std::f64::consts::FRAC_PI_2;
@@ -889,5 +761,139 @@ mod tests {
         let turned = carry_pose(&cur, 0, [2.0, 3.0], 0.4);
         let q = turned.compose(&Pose2::new(rel.x, rel.y, 0.0));
         assert!((q.x - 2.0).abs() < 1e-12 && (q.y - 3.0).abs() < 1e-12 && (turned.yaw - 0.4).abs() < 1e-12, "{q:?}");
+    }
+
+    /// The tests that search a shipped scene, loaded through MuJoCo.
+    #[cfg(feature = "mujoco")]
+    mod scenes {
+        use super::*;
+
+        /// Calls `f` with a fresh search (simple guidance, seed 1) of `scene` and its start state.
+        fn with_search(scene: &str, f: impl FnOnce(&mut Search, &RestState)) {
+            use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
+            use crate::physics::MujocoPropagator;
+            use crate::planner::{Guidance, PlannerParams};
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+            let loaded = crate::open_scene(&root.join(scene), &Default::default()).unwrap();
+            let mut sim = MujocoPropagator::new(&loaded, Default::default());
+            let (mut generator, mut policy) = (SimpleGenerator::new(loaded.scene.robot.push_face), SimplePolicy);
+            let params = PlannerParams::default();
+            let stop = std::sync::atomic::AtomicBool::new(false);
+            let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
+            let mut search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
+            let start = search.tree.nodes[0].state.clone();
+            f(&mut search, &start);
+        }
+
+        #[test]
+        fn targets_are_carried_before_the_ones_whose_goals_lie_on_their_way() {
+            with_search("scenes/abc.xml", |search, start| {
+                // abc: cylinder_b's goal lies on the straight paths of box_a and wide_box_c, so it goes last.
+                let e = |object: usize| Episode { object, waypoints: vec![[0.0, 0.0]] };
+                let order = |episodes: Vec<Episode>| dependency_order(search, start, &episodes).iter().map(|e| e.object).collect::<Vec<_>>();
+                assert_eq!(order(vec![e(1), e(0), e(2)]), vec![0, 2, 1]);
+                assert_eq!(order(vec![e(2), e(1), e(0)]), vec![2, 0, 1]);
+                // The straight episodes go to the goal in waypoints at most STRAIGHT_SPACING apart.
+                let direct = straight_to_goals(search, start, &[e(0)]);
+                let w = &direct[0].waypoints;
+                assert_eq!(*w.last().unwrap(), search.scene.objects[0].goal.unwrap().center());
+                let mut from = [start.objects[0].x, start.objects[0].y];
+                for p in w {
+                    assert!((p[0] - from[0]).hypot(p[1] - from[1]) <= STRAIGHT_SPACING + 1e-12);
+                    from = *p;
+                }
+            });
+        }
+
+        #[test]
+        fn a_target_goes_through_a_movable_obstacle_off_centre_or_the_obstacle_goes_off_the_way() {
+            with_search("scenes/movable_wall.xml", |search, start| {
+                let (boxed, wall) = (0, 1);
+                // The search's plan moved the wall too: its episode is left out, the box moves it.
+                let plan = vec![Episode { object: wall, waypoints: vec![[1.05, 0.25]] }, Episode { object: boxed, waypoints: vec![[0.5, 0.3]] }];
+                let direct = straight_to_goals(search, start, &plan);
+                for side in [1.0, -1.0] {
+                    let through = through_obstacles_off_centre(search, start, &direct, side);
+                    assert_eq!(through.len(), 1, "{through:?}");
+                    let w = &through[0].waypoints;
+                    assert_eq!(*w.last().unwrap(), search.scene.objects[boxed].goal.unwrap().center());
+                    // Before and past the wall (x 0.975..1.025) the box is a quarter of the wall's
+                    // length (0.46 m) off its centre line, on the side asked for.
+                    let near_wall: Vec<&[f64; 2]> = w.iter().filter(|p| (0.8..=1.2).contains(&p[0])).collect();
+                    assert!(!near_wall.is_empty(), "{w:?}");
+                    for p in near_wall {
+                        assert!((p[1] - (0.25 + side * 0.115)).abs() < 1e-9, "{p:?}");
+                    }
+                    let mut from = [start.objects[boxed].x, start.objects[boxed].y];
+                    for p in w {
+                        assert!((p[0] - from[0]).hypot(p[1] - from[1]) <= STRAIGHT_SPACING + 1e-12);
+                        from = *p;
+                    }
+                }
+                // Off the way: the wall first, straight across the box's path to clear it by CLEARANCE
+                // (the nearer side; both are 0.41 m away, and the first is taken), then the box.
+                let off = off_the_way_objects(&obstacles_off_the_way(search, start, &direct));
+                assert_eq!(off, vec![wall, boxed]);
+                let moved = *obstacles_off_the_way(search, start, &direct)[0].waypoints.last().unwrap();
+                assert!((moved[0] - 1.0).abs() < 1e-9 && ((moved[1] - 0.25).abs() - (CLEARANCE + 0.03 + 0.23)).abs() < 1e-9, "{moved:?}");
+                // With no target in the order, nothing is in anyone's way.
+                let only_wall = [Episode { object: wall, waypoints: vec![[1.05, 0.25]] }];
+                assert!(through_obstacles_off_centre(search, start, &only_wall, 1.0).is_empty());
+                assert!(obstacles_off_the_way(search, start, &only_wall).is_empty());
+            });
+        }
+
+        #[test]
+        fn targets_whose_straight_way_is_blocked_get_routes_of_their_own_one_episode_a_leg() {
+            with_search("scenes/dual_slalom.xml", |search, start| {
+                let (boxed, cylinder) = (0, 1);
+                let e = |object: usize| Episode { object, waypoints: vec![[0.0, 0.0]] };
+                // The cylinder comes first in the direct order; the box, nearer the robot, goes first.
+                let direct = straight_to_goals(search, start, &[e(cylinder), e(boxed)]);
+                let routed = routed_to_goals(search, start, &direct);
+                let objects: Vec<usize> = routed.iter().map(|e| e.object).collect();
+                let legs_of = |t: usize| objects.iter().filter(|&&o| o == t).count();
+                assert_eq!(objects[0], boxed, "{objects:?}");
+                assert!(legs_of(boxed) >= 3 && legs_of(cylinder) >= 3, "two walls to pass, each: {objects:?}");
+                assert!(objects.windows(2).filter(|w| w[0] != w[1]).count() == 1, "each object's legs in one run: {objects:?}");
+                // Each object's last leg ends at its goal's centre, and every leg is cut into pieces
+                // at most STRAIGHT_SPACING long.
+                for t in [boxed, cylinder] {
+                    let legs: Vec<&Episode> = routed.iter().filter(|e| e.object == t).collect();
+                    assert_eq!(*legs.last().unwrap().waypoints.last().unwrap(), search.scene.objects[t].goal.unwrap().center());
+                    let mut from = [start.objects[t].x, start.objects[t].y];
+                    for p in legs.iter().flat_map(|e| e.waypoints.iter()) {
+                        assert!((p[0] - from[0]).hypot(p[1] - from[1]) <= STRAIGHT_SPACING + 1e-12);
+                        from = *p;
+                    }
+                }
+            });
+            // On an open table every way is straight: no routed order.
+            with_search("scenes/push_one.xml", |search, start| {
+                let direct = straight_to_goals(search, start, &[Episode { object: 0, waypoints: vec![[0.0, 0.0]] }]);
+                assert!(routed_to_goals(search, start, &direct).is_empty());
+            });
+        }
+
+        #[test]
+        fn a_carry_line_whose_object_lands_is_one_straight_line_without_a_correction() {
+            with_search("scenes/push_one.xml", |search, start| {
+                let episode = Episode { object: 0, waypoints: vec![[0.7, 0.0], [1.0, 0.0]] };
+                let mut budget = Budget::new(search, 1_000_000, 0.0);
+                let (mut cur, mut new, mut tried) = (start.clone(), Vec::new(), 0);
+                grasp(search, &mut cur, &mut new, &episode, 0, 0, &mut budget, &mut tried).expect("a grasp behind the box");
+                let (line, reached) = carry_step(search, &cur, &episode, 0, false, &mut budget, &mut tried).expect("a carry line");
+                assert_eq!(reached, 2, "the goal's centre, the furthest waypoint, in one line");
+                let end = &line.last().unwrap().end;
+                assert!(search.scene.is_goal(&end.objects), "{:?}", end.objects);
+                // The robot lags behind its command, more so with the box: a correcting action
+                // would have a control of its own.
+                assert!(line.len() >= 2 && line.iter().all(|s| s.action.ctrl == line[0].action.ctrl), "{:?}", line.iter().map(|s| s.action.ctrl).collect::<Vec<_>>());
+            });
+        }
+
+        fn off_the_way_objects(order: &[Episode]) -> Vec<usize> {
+            order.iter().map(|e| e.object).collect()
+        }
     }
 }

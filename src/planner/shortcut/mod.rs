@@ -402,7 +402,7 @@ mod tests {
 /// Property tests over random plans and scenes: whatever the shortcutters do, the plan that
 /// comes out replays exactly from the start, reaches the goal, and is no longer and no slower
 /// than the plan that went in.
-#[cfg(test)]
+#[cfg(all(test, feature = "mujoco"))]
 mod properties {
     use super::*;
     use crate::guidance::simple::{SimpleGenerator, SimplePolicy};

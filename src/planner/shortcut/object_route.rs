@@ -228,76 +228,6 @@ fn grid_path(world: &World, from: [f64; 2], to: [f64; 2]) -> Option<Vec<[f64; 2]
 mod tests {
     use super::*;
 
-    fn scene(name: &str) -> std::sync::Arc<Scene> {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        crate::open_scene(&root.join(name), &Default::default()).unwrap().scene
-    }
-
-    /// The least distance from the line a-b to any static obstacle (points 1 mm apart).
-    fn line_clearance(scene: &Scene, a: [f64; 2], b: [f64; 2]) -> f64 {
-        let n = ((b[0] - a[0]).hypot(b[1] - a[1]) * 1000.0).ceil() as usize;
-        (0..=n).map(|i| i as f64 / n.max(1) as f64).map(|f| [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]).flat_map(|p| scene.shapes.obstacles.iter().map(move |o| distance(o, p))).fold(f64::INFINITY, f64::min)
-    }
-
-    #[test]
-    fn a_route_round_the_slalom_walls_keeps_the_carry_clear_of_them() {
-        let scene = scene("scenes/slalom.xml");
-        let goal = scene.objects[0].goal.unwrap().center();
-        let route = object_route(&scene, &scene.start_objects, 0, goal).expect("a way through both gaps");
-        assert_eq!(*route.last().unwrap(), goal);
-        // Two walls to pass: a few corners, not the grid's many steps, and longer than straight.
-        assert!((2..=6).contains(&route.len()), "{route:?}");
-        let radius = scene.shapes.objects[0].iter().map(reach).fold(0.0, f64::max);
-        let carry = radius.max(scene.robot.half_extents[1]) + MARGIN;
-        let from = [scene.start_objects[0].x, scene.start_objects[0].y];
-        let mut a = from;
-        for &b in &route {
-            // The slight bends were taken out where the line keeps the clearance less its margin.
-            assert!(line_clearance(&scene, a, b) >= carry - MARGIN - 1e-9, "{a:?} -> {b:?} in {route:?}");
-            assert!(scene.workspace.contains_within(b[0], b[1], radius), "{b:?}");
-            a = b;
-        }
-        // The straight line would cross a wall.
-        assert!(line_clearance(&scene, from, goal) < radius);
-    }
-
-    #[test]
-    fn on_an_open_table_the_route_is_the_straight_line_and_a_closed_goal_has_none() {
-        let open = scene("scenes/push_one.xml");
-        let goal = open.objects[0].goal.unwrap().center();
-        assert_eq!(object_route(&open, &open.start_objects, 0, goal), Some(vec![goal]));
-        // Inside a wall there is no way.
-        let slalom = scene("scenes/slalom.xml");
-        let wall = slalom.obstacles[0].pose;
-        assert_eq!(object_route(&slalom, &slalom.start_objects, 0, [wall.x, wall.y]), None);
-    }
-
-    #[test]
-    fn a_route_keeps_clear_of_the_other_objects_where_they_lie() {
-        // dual_slalom: the cylinder's way to its goal passes the box's goal; with the box there,
-        // the route keeps the carry's clearance from it.
-        let scene = scene("scenes/dual_slalom.xml");
-        let (boxed, cylinder) = (0, 1);
-        let mut places = scene.start_objects.clone();
-        let box_goal = scene.objects[boxed].goal.unwrap().center();
-        places[boxed] = Pose2::new(box_goal[0], box_goal[1], 0.0);
-        let goal = scene.objects[cylinder].goal.unwrap().center();
-        let route = object_route(&scene, &places, cylinder, goal).expect("a way");
-        let placed: Vec<Footprint> = scene.shapes.objects[boxed].iter().map(|f| f.placed(&places[boxed])).collect();
-        let mut a = [places[cylinder].x, places[cylinder].y];
-        for &b in &route {
-            let n = 200;
-            for i in 0..=n {
-                let f = i as f64 / n as f64;
-                let p = [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
-                if (p[0] - goal[0]).hypot(p[1] - goal[1]) > END_RELIEF {
-                    assert!(placed.iter().all(|o| distance(o, p) >= 0.05 + MARGIN), "{p:?} in {route:?}");
-                }
-            }
-            a = b;
-        }
-    }
-
     #[test]
     fn distances_to_footprints_are_zero_inside_and_euclidean_outside() {
         let square = Footprint::Polygon(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]);
@@ -308,5 +238,81 @@ mod tests {
         assert!((distance(&disc, [3.0, 0.0]) - 1.5).abs() < 1e-12);
         assert_eq!(distance(&disc, [1.2, 0.0]), 0.0);
         assert!((reach(&disc) - 1.5).abs() < 1e-12 && (reach(&square) - 2f64.sqrt()).abs() < 1e-12);
+    }
+
+    /// The tests that route through shipped scenes, loaded through MuJoCo.
+    #[cfg(feature = "mujoco")]
+    mod scenes {
+        use super::*;
+
+        fn scene(name: &str) -> std::sync::Arc<Scene> {
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+            crate::open_scene(&root.join(name), &Default::default()).unwrap().scene
+        }
+
+        /// The least distance from the line a-b to any static obstacle (points 1 mm apart).
+        fn line_clearance(scene: &Scene, a: [f64; 2], b: [f64; 2]) -> f64 {
+            let n = ((b[0] - a[0]).hypot(b[1] - a[1]) * 1000.0).ceil() as usize;
+            (0..=n).map(|i| i as f64 / n.max(1) as f64).map(|f| [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]).flat_map(|p| scene.shapes.obstacles.iter().map(move |o| distance(o, p))).fold(f64::INFINITY, f64::min)
+        }
+
+        #[test]
+        fn a_route_round_the_slalom_walls_keeps_the_carry_clear_of_them() {
+            let scene = scene("scenes/slalom.xml");
+            let goal = scene.objects[0].goal.unwrap().center();
+            let route = object_route(&scene, &scene.start_objects, 0, goal).expect("a way through both gaps");
+            assert_eq!(*route.last().unwrap(), goal);
+            // Two walls to pass: a few corners, not the grid's many steps, and longer than straight.
+            assert!((2..=6).contains(&route.len()), "{route:?}");
+            let radius = scene.shapes.objects[0].iter().map(reach).fold(0.0, f64::max);
+            let carry = radius.max(scene.robot.half_extents[1]) + MARGIN;
+            let from = [scene.start_objects[0].x, scene.start_objects[0].y];
+            let mut a = from;
+            for &b in &route {
+                // The slight bends were taken out where the line keeps the clearance less its margin.
+                assert!(line_clearance(&scene, a, b) >= carry - MARGIN - 1e-9, "{a:?} -> {b:?} in {route:?}");
+                assert!(scene.workspace.contains_within(b[0], b[1], radius), "{b:?}");
+                a = b;
+            }
+            // The straight line would cross a wall.
+            assert!(line_clearance(&scene, from, goal) < radius);
+        }
+
+        #[test]
+        fn on_an_open_table_the_route_is_the_straight_line_and_a_closed_goal_has_none() {
+            let open = scene("scenes/push_one.xml");
+            let goal = open.objects[0].goal.unwrap().center();
+            assert_eq!(object_route(&open, &open.start_objects, 0, goal), Some(vec![goal]));
+            // Inside a wall there is no way.
+            let slalom = scene("scenes/slalom.xml");
+            let wall = slalom.obstacles[0].pose;
+            assert_eq!(object_route(&slalom, &slalom.start_objects, 0, [wall.x, wall.y]), None);
+        }
+
+        #[test]
+        fn a_route_keeps_clear_of_the_other_objects_where_they_lie() {
+            // dual_slalom: the cylinder's way to its goal passes the box's goal; with the box there,
+            // the route keeps the carry's clearance from it.
+            let scene = scene("scenes/dual_slalom.xml");
+            let (boxed, cylinder) = (0, 1);
+            let mut places = scene.start_objects.clone();
+            let box_goal = scene.objects[boxed].goal.unwrap().center();
+            places[boxed] = Pose2::new(box_goal[0], box_goal[1], 0.0);
+            let goal = scene.objects[cylinder].goal.unwrap().center();
+            let route = object_route(&scene, &places, cylinder, goal).expect("a way");
+            let placed: Vec<Footprint> = scene.shapes.objects[boxed].iter().map(|f| f.placed(&places[boxed])).collect();
+            let mut a = [places[cylinder].x, places[cylinder].y];
+            for &b in &route {
+                let n = 200;
+                for i in 0..=n {
+                    let f = i as f64 / n as f64;
+                    let p = [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
+                    if (p[0] - goal[0]).hypot(p[1] - goal[1]) > END_RELIEF {
+                        assert!(placed.iter().all(|o| distance(o, p) >= 0.05 + MARGIN), "{p:?} in {route:?}");
+                    }
+                }
+                a = b;
+            }
+        }
     }
 }

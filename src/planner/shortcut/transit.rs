@@ -216,38 +216,6 @@ fn grid_path(search: &mut Search, at: &RestState, start: &Pose2, goal: &Pose2, e
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
-    use crate::physics::MujocoPropagator;
-    use crate::planner::{Guidance, PlannerParams};
-    use std::sync::atomic::AtomicBool;
-
-    #[test]
-    fn a_route_round_a_wall_is_free_everywhere_and_costs_no_physics_steps() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let loaded = crate::open_scene(&root.join("scenes/slalom.xml"), &Default::default()).unwrap();
-        let mut sim = MujocoPropagator::new(&loaded, Default::default());
-        let (mut generator, mut policy) = (SimpleGenerator::new(loaded.scene.robot.push_face), SimplePolicy);
-        let params = PlannerParams::default();
-        let stop = AtomicBool::new(false);
-        let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
-        let mut search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
-        let at = search.tree.nodes[0].state.clone();
-        // From the start, left of slalom's first wall, to a pose right of it.
-        let (start, goal) = (at.robot, Pose2::new(1.0, 0.0, 0.0));
-        assert!(!line_is_free(&mut search, &at, &start, &goal, Touch::Only(0)), "the test needs a wall in the way");
-        let steps = search.sim.counters().mj_steps;
-        let route = route(&mut search, &at, &start, &goal, Ends { first: Touch::Only(0), last: Touch::Nothing }).expect("a way round the wall");
-        assert_eq!(search.sim.counters().mj_steps, steps, "a route is found by collision queries alone");
-        assert_eq!(*route.last().unwrap(), goal);
-        assert!(route.len() <= 5, "string pulling leaves a few lines: {route:?}");
-        let mut a = start;
-        for (k, b) in route.iter().enumerate() {
-            assert!(line_is_free(&mut search, &at, &a, b, if k == 0 { Touch::Only(0) } else { Touch::Nothing }), "line {k} of {route:?}");
-            // The lines that touch nothing keep a margin to either side.
-            assert!(k == 0 || line_keeps_margin(&mut search, &at, &a, b), "line {k} of {route:?}");
-            a = *b;
-        }
-    }
 
     #[test]
     fn combining_touch_rules_allows_what_either_allows() {
@@ -256,5 +224,43 @@ mod tests {
         assert_eq!(combine(Touch::Only(1), Touch::Only(1)), Touch::Only(1));
         assert_eq!(combine(Touch::Only(1), Touch::Only(2)), Touch::Either(1, 2));
         assert_eq!(combine(Touch::Nothing, Touch::Nothing), Touch::Nothing);
+    }
+
+    /// The tests that search a shipped scene, loaded through MuJoCo.
+    #[cfg(feature = "mujoco")]
+    mod scenes {
+        use super::*;
+        use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
+        use crate::physics::MujocoPropagator;
+        use crate::planner::{Guidance, PlannerParams};
+        use std::sync::atomic::AtomicBool;
+
+        #[test]
+        fn a_route_round_a_wall_is_free_everywhere_and_costs_no_physics_steps() {
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+            let loaded = crate::open_scene(&root.join("scenes/slalom.xml"), &Default::default()).unwrap();
+            let mut sim = MujocoPropagator::new(&loaded, Default::default());
+            let (mut generator, mut policy) = (SimpleGenerator::new(loaded.scene.robot.push_face), SimplePolicy);
+            let params = PlannerParams::default();
+            let stop = AtomicBool::new(false);
+            let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
+            let mut search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
+            let at = search.tree.nodes[0].state.clone();
+            // From the start, left of slalom's first wall, to a pose right of it.
+            let (start, goal) = (at.robot, Pose2::new(1.0, 0.0, 0.0));
+            assert!(!line_is_free(&mut search, &at, &start, &goal, Touch::Only(0)), "the test needs a wall in the way");
+            let steps = search.sim.counters().mj_steps;
+            let route = route(&mut search, &at, &start, &goal, Ends { first: Touch::Only(0), last: Touch::Nothing }).expect("a way round the wall");
+            assert_eq!(search.sim.counters().mj_steps, steps, "a route is found by collision queries alone");
+            assert_eq!(*route.last().unwrap(), goal);
+            assert!(route.len() <= 5, "string pulling leaves a few lines: {route:?}");
+            let mut a = start;
+            for (k, b) in route.iter().enumerate() {
+                assert!(line_is_free(&mut search, &at, &a, b, if k == 0 { Touch::Only(0) } else { Touch::Nothing }), "line {k} of {route:?}");
+                // The lines that touch nothing keep a margin to either side.
+                assert!(k == 0 || line_keeps_margin(&mut search, &at, &a, b), "line {k} of {route:?}");
+                a = *b;
+            }
+        }
     }
 }
