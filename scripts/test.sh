@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test of nudge: set-up (idempotent), the Rust unit and integration tests, the
-# Python package's tests (pytest), the Python training pipeline's self-test, and the
-# learned-guidance chain's smoke test.
+# Python package's tests (pytest), the Python training pipeline's self-test, the
+# learned-guidance chain's smoke test, and the library's unit tests without MuJoCo.
 # Exit code 0 only if all pass.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,6 +23,8 @@ cargo build --release --locked
 .venv/bin/python -m pytest -q -p no:cacheprovider python/tests
 .venv/bin/python train/test_pipeline.py
 scripts/smoke_learned.sh
+# The library without the mujoco feature: its unit tests run, and link no MuJoCo.
+scripts/test_no_mujoco.sh
 # Last, so that the closing lines are cargo's test summary (--all-targets: there are no doc
 # tests, and their empty run would otherwise close the output).
 cargo test --release --locked --all-targets

@@ -3,7 +3,7 @@
 use super::*;
 use crate::scene::LoadedScene;
 use crate::physics::{Action, MujocoPropagator, PropagationSettings, Propagator};
-use crate::plan::{self, ActionKind, PlanAction};
+use crate::plan::{self, ActionKind, Plan, PlanAction};
 use std::path::PathBuf;
 
 fn load(path: &str) -> LoadedScene {
