@@ -52,10 +52,50 @@ fn mesh_robot_and_mesh_object_push_alike_in_both_engines() {
     assert!(position < 0.015 && yaw < 0.03, "MuJoCo {m:?}, rapier {r:?}: {position:.4} m, {yaw:.4} rad");
 }
 
+/// The robot's pose after an action in an engine, from the start of push_one, with each of
+/// `actions` (vx, vy, vyaw, seconds) run in turn: (x, y, yaw) after each.
+fn robot_after(engine: EngineKind, actions: &[[f64; 4]]) -> Vec<[f64; 3]> {
+    let loaded = nudge::open_scene(&repo().join("scenes/push_one.xml"), &PhysicsOverrides::default()).unwrap();
+    let scene = loaded.scene.clone();
+    let mut sim = open_engine(engine, &loaded, &PhysicsOverrides::default(), PropagationSettings::default()).unwrap();
+    let mut state = sim.start_state(&scene, &scene.start_qpos);
+    let mut poses = Vec::new();
+    for a in actions {
+        state = sim.propagate(&state, &Action::from_duration([a[0], a[1], a[2]], a[3], scene.timestep)).outcome.unwrap();
+        let moved = (state.objects[0].x - scene.start_objects[0].x).hypot(state.objects[0].y - scene.start_objects[0].y);
+        assert!(moved < 1e-4, "{engine:?} {actions:?}: the robot must not touch the box (it moved {moved:.2e} m)");
+        poses.push([state.robot.x, state.robot.y, state.robot.yaw]);
+    }
+    poses
+}
+
+/// docs/engines.md "How close the engines are": away from contact the two robots follow the same
+/// path. Both turn about the body origin (rapier's drive measures and pushes there); a pure turn
+/// ends within 0.05 mm and 0.2 mrad, a transit sideways leaves rapier's robot turned by about
+/// 1 mrad (MuJoCo's 0.03: its implicit integration answers the off-centre mass at once).
+#[test]
+fn away_from_contact_both_engines_move_the_robot_alike() {
+    let cases: [&[[f64; 4]]; 4] = [
+        &[[0.0, 0.0, 0.8, 1.0]],
+        &[[0.0, 0.0, -1.4, 0.5]],
+        &[[0.0, -0.2, 0.0, 0.5], [0.5, 0.0, 0.0, 0.3]],
+        &[[0.0, -0.2, 0.0, 0.5], [0.1, 0.1, 0.6, 1.0]],
+    ];
+    for actions in cases {
+        let (m, r) = (robot_after(EngineKind::Mujoco, actions), robot_after(EngineKind::Rapier, actions));
+        for (m, r) in m.iter().zip(&r) {
+            let position = ((m[0] - r[0]).powi(2) + (m[1] - r[1]).powi(2)).sqrt();
+            let yaw = nudge::geometry::wrap_angle(m[2] - r[2]).abs();
+            println!("{actions:?}: {position:.2e} m, {yaw:.2e} rad");
+            assert!(position < 1e-4 && yaw < 2e-3, "{actions:?}: MuJoCo {m:?}, rapier {r:?}: {position:.2e} m, {yaw:.2e} rad");
+        }
+    }
+}
+
 /// README "Engines": pushes without turning end within 1.5 cm and 0.03 rad of each other in the
 /// two engines (measured: 1.0 mm and 0.6 mm in position, 0.000 and 0.017 rad); a push that
-/// turns the robot differs more (2.2 cm, 0.16 rad), because rapier's robot turns about its
-/// centre of mass and MuJoCo's hinge about the body origin.
+/// turns the robot differs more (2.2 cm, 0.16 rad): contact, since away from it the robots
+/// move alike (the test above).
 #[test]
 fn a_box_pushed_by_the_same_action_ends_within_the_documented_tolerance_in_both_engines() {
     for push in [[0.3, 0.0, 0.0, 1.5], [0.2, 0.05, 0.0, 0.5], [0.4, -0.1, 0.0, 0.5]] {

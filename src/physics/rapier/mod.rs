@@ -4,9 +4,10 @@
 //!   drive its joints: before each step the force `clamp(kv * (ctrl - v), forcerange) -
 //!   damping * v` on x and y, with `v` the velocity of the body origin (where MuJoCo's slide
 //!   joints act), is applied at the origin, and the same law gives the torque about z. `ctrl`
-//!   is clamped to `ctrlrange` as MuJoCo clamps controls. MuJoCo integrates the actuator's
-//!   damping implicitly (`implicitfast`), rapier explicitly, and rapier's body turns about its
-//!   centre of mass where MuJoCo's hinge turns about the body origin.
+//!   is clamped to `ctrlrange` as MuJoCo clamps controls. So both robots turn about the body
+//!   origin; MuJoCo integrates the actuators implicitly (`implicitfast`), the bridge explicitly,
+//!   which leaves a sideways transit turning rapier's robot by about a milliradian more
+//!   (docs/engines.md).
 //! - Rest, t_max, validity (robot or, where the scene forbids it, an object touching a static
 //!   obstacle; leaving the workspace; a non-finite state) follow the MuJoCo bridge's rules,
 //!   with the rest threshold applied to every component of each object's linear and angular
