@@ -5,10 +5,13 @@
 # made in rapier replayed in MuJoCo. Per scene, plan engine and variant, `nudge bench transfer`
 # turns the records into the open-loop transfer rate (every action still valid and every target
 # in its goal) among the solved plans, with 95 % Wilson intervals.
-#   scripts/bench_crosscheck.sh [SEEDS] [STEP_LIMIT] [SCENE...]
-# Defaults: seeds 1..8, a search budget of 250000 steps (and shortcutting within half the
-# search's steps), the six shipped slalom/wall/abc scenes. The budget is in steps, not seconds,
-# so that the same seeds give the same plans on any machine. Plans are planned on one thread.
+#   scripts/bench_crosscheck.sh [SEEDS] [STEP_LIMIT] [SCENE[:STEPS]...]
+# Defaults: seeds 1..8, a search budget of 1000000 steps (and shortcutting within half the
+# search's steps), the six shipped slalom/wall/abc scenes, abc and dual_slalom with 5000000
+# (their searches need a few million steps: within one million dual_slalom solved none of 8).
+# SCENE:STEPS gives a scene its own budget. The budget is in steps, not seconds, so that the
+# same seeds give the same plans on any machine; each record carries its plan's budget. Plans
+# are planned on one thread; the default study takes about 1.5 hours on one core.
 # Writes $OUT/plans/<scene>.<engine>.<seed>.plan.json, $OUT/checks/*.json (crosscheck reports),
 # $OUT/records.jsonl (one line per plan and variant), $OUT/transfer.md (the table) and, per scene,
 # $OUT/<scene>.mujoco.<seed>.rapier.svg (the crosscheck picture of its first solved MuJoCo plan
@@ -19,10 +22,21 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seeds="${1:-8}"
-step_limit="${2:-250000}"
+step_limit="${2:-1000000}"
 shift 2 2>/dev/null || shift $#
 scenes=("$@")
-(( ${#scenes[@]} )) || scenes=(scenes/slalom.xml scenes/slalom_slippery.xml scenes/long_slalom.xml scenes/movable_wall.xml scenes/abc.xml scenes/dual_slalom.xml)
+(( ${#scenes[@]} )) || scenes=(scenes/slalom.xml scenes/slalom_slippery.xml scenes/long_slalom.xml scenes/movable_wall.xml scenes/abc.xml:5000000 scenes/dual_slalom.xml:5000000)
+# SCENE:STEPS -> the scene's own budget.
+declare -A budget=()
+for i in "${!scenes[@]}"; do
+    entry="${scenes[$i]}"
+    if [[ "$entry" == *.xml:* ]]; then
+        scenes[$i]="${entry%:*}"
+        budget["${entry%:*}"]="${entry##*:}"
+    fi
+    [[ -f "${scenes[$i]}" ]] || { echo "scripts/bench_crosscheck.sh: ${scenes[$i]}: no such scene" >&2; exit 2; }
+    [[ "${budget[${scenes[$i]}]:-$step_limit}" =~ ^[0-9]+$ ]] || { echo "scripts/bench_crosscheck.sh: $entry: the budget must be a whole number of steps" >&2; exit 2; }
+done
 out="${NUDGE_CROSSCHECK_OUT:-results/crosscheck}"
 if [[ -z "${NUDGE_BIN:-}" ]]; then
     cargo build --release --locked --quiet
@@ -33,7 +47,7 @@ fi
 python=python3
 [[ -x .venv/bin/python ]] && python=.venv/bin/python
 mkdir -p "$out/plans" "$out/checks"
-plan_flags=(--threads 1 --time-limit 0 --step-limit "$step_limit" --param shortcut_step_ratio=0.5 --quiet)
+plan_flags=(--threads 1 --time-limit 0 --param shortcut_step_ratio=0.5 --quiet)
 
 # The variants of a MuJoCo plan's replay, name|flags; FRICTION_UP and FRICTION_DOWN are filled
 # in per scene from its objects' frictions.
@@ -66,7 +80,7 @@ for scene in "${scenes[@]}"; do
             plan="$out/plans/$name.$engine.$seed.plan.json"
             if [[ ! -f "$plan" ]]; then
                 status=0
-                "$nudge" plan "$scene" --engine "$engine" --seed "$seed" "${plan_flags[@]}" --out "${plan%.json}.partial.json" || status=$?
+                "$nudge" plan "$scene" --engine "$engine" --seed "$seed" --step-limit "${budget[$scene]:-$step_limit}" "${plan_flags[@]}" --out "${plan%.json}.partial.json" || status=$?
                 if (( status > 1 )); then
                     echo "scripts/bench_crosscheck.sh: nudge plan $scene --engine $engine --seed $seed failed (exit $status)" >&2
                     exit "$status"
@@ -115,6 +129,7 @@ for f in sorted(os.listdir(os.path.join(out, "checks"))):
         "physics": r["physics"],
         "plan_solved": plan["solved"],
         "actions": len(plan["actions"]),
+        "step_limit": plan["stats"]["params"]["step_limit"],
         "all_valid": r["all_valid"],
         "solved_against": r["solved_against"],
         "first_invalid": next((a["index"] for a in r["actions"] if not a["valid"]), None),

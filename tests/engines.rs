@@ -311,14 +311,15 @@ fn bench_physics_measures_both_engines_in_one_run() {
     assert_bad_input(&nudge(&repo(), &["bench-physics", "scenes/push_one.xml", "--engine", "mujoco,ode"]), &["--engine ode", "unknown engine"], "an unknown engine");
 }
 
-/// scripts/bench_crosscheck.sh in its small mode: one seed of push_one with a small step budget.
+/// scripts/bench_crosscheck.sh in its small mode: one seed of push_one with a small step budget
+/// of its own (`SCENE:STEPS`, over the default given first), which every record carries.
 #[test]
 fn the_crosscheck_study_runs_in_small_mode_and_writes_its_records_and_table() {
     let t = TempDir::new("crosscheck-study");
     let run = || {
         let o = Command::new("bash")
             .arg(repo().join("scripts/bench_crosscheck.sh"))
-            .args(["1", "20000", "scenes/push_one.xml"])
+            .args(["1", "999", "scenes/push_one.xml:20000"])
             .env("NUDGE_BIN", env!("CARGO_BIN_EXE_nudge"))
             .env("NUDGE_CROSSCHECK_OUT", t.path())
             .output()
@@ -333,6 +334,7 @@ fn the_crosscheck_study_runs_in_small_mode_and_writes_its_records_and_table() {
         variants,
         [("mujoco", "rapier"), ("mujoco", "elliptic"), ("mujoco", "condim4"), ("mujoco", "condim6"), ("mujoco", "friction+20"), ("mujoco", "friction-20"), ("rapier", "mujoco")]
     );
+    assert!(records.iter().all(|r| r["step_limit"] == 20000), "the scene's own budget: {records:?}");
     let up = records.iter().find(|r| r["variant"] == "friction+20").unwrap();
     assert_eq!(up["physics"], "--object-friction box=0.48", "push_one's box has friction 0.4: {up}");
     let table = std::fs::read_to_string(t.join("transfer.md")).unwrap();
@@ -346,4 +348,8 @@ fn the_crosscheck_study_runs_in_small_mode_and_writes_its_records_and_table() {
     assert_eq!(run().code, 0);
     assert_eq!(std::fs::read_to_string(t.join("records.jsonl")).unwrap(), before);
     assert_bad_input(&nudge(&repo(), &["bench", "transfer", t.join("transfer.md").to_str().unwrap()]), &["transfer.md", "not a transfer record"], "a file that is not records");
+    let bad = Command::new("bash").arg(repo().join("scripts/bench_crosscheck.sh")).args(["1", "999", "scenes/push_one.xml:lots"]).env("NUDGE_BIN", env!("CARGO_BIN_EXE_nudge")).env("NUDGE_CROSSCHECK_OUT", t.path()).output().expect("run the script");
+    let bad = Out::from_output(bad, &"scripts/bench_crosscheck.sh");
+    assert_eq!(bad.code, 2, "a budget that is not a number: {bad:?}");
+    assert!(bad.stderr.trim().lines().count() == 1 && bad.stderr.contains("push_one.xml:lots") && bad.stderr.contains("whole number of steps"), "{bad:?}");
 }
