@@ -37,6 +37,14 @@ for i in "${!scenes[@]}"; do
     [[ -f "${scenes[$i]}" ]] || { echo "scripts/bench_crosscheck.sh: ${scenes[$i]}: no such scene" >&2; exit 2; }
     [[ "${budget[${scenes[$i]}]:-$step_limit}" =~ ^[0-9]+$ ]] || { echo "scripts/bench_crosscheck.sh: $entry: the budget must be a whole number of steps" >&2; exit 2; }
 done
+# Files and records are named by the scene's file name, so two scenes must not share one
+# (scenes/slalom.xml and scenes/paper/slalom.xml: run them into two NUDGE_CROSSCHECK_OUT folders).
+declare -A seen=()
+for scene in "${scenes[@]}"; do
+    name="$(basename "$scene" .xml)"
+    [[ -z "${seen[$name]:-}" ]] || { echo "scripts/bench_crosscheck.sh: $scene and ${seen[$name]} have the same name '$name'; run them into two NUDGE_CROSSCHECK_OUT folders" >&2; exit 2; }
+    seen[$name]="$scene"
+done
 out="${NUDGE_CROSSCHECK_OUT:-results/crosscheck}"
 if [[ -z "${NUDGE_BIN:-}" ]]; then
     cargo build --release --locked --quiet

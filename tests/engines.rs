@@ -352,4 +352,7 @@ fn the_crosscheck_study_runs_in_small_mode_and_writes_its_records_and_table() {
     let bad = Out::from_output(bad, &"scripts/bench_crosscheck.sh");
     assert_eq!(bad.code, 2, "a budget that is not a number: {bad:?}");
     assert!(bad.stderr.trim().lines().count() == 1 && bad.stderr.contains("push_one.xml:lots") && bad.stderr.contains("whole number of steps"), "{bad:?}");
+    let twice = Command::new("bash").arg(repo().join("scripts/bench_crosscheck.sh")).args(["1", "999", "scenes/slalom.xml", "scenes/paper/slalom.xml"]).env("NUDGE_BIN", env!("CARGO_BIN_EXE_nudge")).env("NUDGE_CROSSCHECK_OUT", t.path()).output().expect("run the script");
+    let twice = Out::from_output(twice, &"scripts/bench_crosscheck.sh");
+    assert!(twice.code == 2 && twice.stderr.trim().lines().count() == 1 && twice.stderr.contains("same name 'slalom'"), "two scenes of one name: {twice:?}");
 }
