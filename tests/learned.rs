@@ -230,6 +230,33 @@ fn the_committed_evaluation_figures_are_those_of_the_shipped_models() {
     }
 }
 
+/// `selection_prior`: the hand-made state competes among the cGAN's proposals. With it, the
+/// learned pair catches up with the simple one on the plain box and the cylinder, where the
+/// cGAN's own states leave it behind (BENCHMARKS.md §3.5; shipped gripper model, 20 attempts,
+/// selection at temperature 0); and eval-guidance takes only the selection parameters.
+#[test]
+fn the_hand_made_state_competing_in_the_selection_closes_the_gap_on_plain_objects() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let gains = |extra: &[&str]| -> std::collections::BTreeMap<(String, String), f64> {
+        let out = Command::new(bin()).args(["eval-guidance", "--robot", "mjcf/robots/gripper.xml", "--attempts", "20", "--seed", "1", "--json", "--param", "selection_temperature=0"]).args(extra).current_dir(repo).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let rows: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).unwrap();
+        rows.iter().map(|r| ((r["class"].as_str().unwrap().to_string(), r["guidance"].as_str().unwrap().to_string()), r["mean_gain"].as_f64().unwrap())).collect()
+    };
+    let (without, with) = (gains(&[]), gains(&["--param", "selection_prior=true"]));
+    for class in ["box", "cylinder"] {
+        let g = |m: &std::collections::BTreeMap<(String, String), f64>, guidance: &str| m[&(class.to_string(), guidance.to_string())];
+        assert!(g(&without, "learned") < g(&without, "simple"), "{class}: without the prior learned is behind: {without:?}");
+        assert!(g(&with, "learned") >= g(&with, "simple"), "{class}: with the prior learned catches up: {with:?}");
+        assert_eq!(g(&with, "simple"), g(&without, "simple"), "{class}: the simple pair does not change");
+    }
+    for (param, needle) in [("goal_bias=1", "only the learned generator's selection parameters"), ("selection_prior=maybe", "selection_prior")] {
+        let out = Command::new(bin()).args(["eval-guidance", "--robot", "mjcf/robots/gripper.xml", "--param", param]).current_dir(repo).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.code() == Some(2) && err.lines().count() == 1 && err.contains(needle), "--param {param}: {out:?}");
+    }
+}
+
 /// An object outside the shipped model's training range is named in a note, and the plan still
 /// runs (the simple pair serves it); objects inside get no note.
 #[test]

@@ -31,6 +31,11 @@ pub struct EvalArgs {
     /// Print JSON instead of a Markdown table.
     #[arg(long)]
     pub json: bool,
+    /// A planner parameter of the learned generator's selection, KEY=VALUE (repeatable):
+    /// `selection_proposals`, `selection_temperature` or `selection_prior`, so that the
+    /// evaluation measures the generator a search with those parameters uses.
+    #[arg(long = "param", value_name = "KEY=VALUE")]
+    pub params: Vec<String>,
 }
 
 pub fn run(args: EvalArgs) -> Result<Outcome, nudge::Error> {
@@ -41,13 +46,18 @@ pub fn run(args: EvalArgs) -> Result<Outcome, nudge::Error> {
         nudge::files::check_output(picture, &[(&args.robot, "robot")])?;
         nudge::files::check_extension(picture, "picture (Fig. 2a)", "SVG", &["svg"])?;
     }
+    const SELECTION: [&str; 3] = ["selection_proposals", "selection_temperature", "selection_prior"];
+    if let Some(p) = args.params.iter().find(|p| !SELECTION.contains(&p.split_once('=').map_or(p.as_str(), |(k, _)| k.trim()))) {
+        return Err(nudge::Error::Usage(format!("--param '{p}': eval-guidance takes only the learned generator's selection parameters ({})", SELECTION.join(", "))));
+    }
+    let params = super::plan::planner_params(None, None, &args.params, super::plan::Budget::default())?;
     let parts = WorldParts::for_robot(&args.robot, None)?;
     let probe = parts.build(eval::CLASSES[0].1, "eval-probe")?;
     let scene = probe.scene.clone();
     let root = guidance::default_models_root();
     let mut guidances = Vec::new();
     for name in &args.guidance {
-        let (g, p) = guidance::build(name, &scene, args.models.as_deref(), &root, guidance::onnx::Selection::DEFAULT).map_err(nudge::Error::Usage)?;
+        let (g, p) = guidance::build(name, &scene, args.models.as_deref(), &root, guidance::onnx::Selection::of(&params)).map_err(nudge::Error::Usage)?;
         guidances.push((name.to_string(), g, p));
     }
     if let Some(path) = &args.picture {

@@ -272,20 +272,24 @@ pub struct LearnedGenerator {
 /// are often too far from the object for one push). Drawing `proposals` samples (at least 3n)
 /// and keeping `n` of them with probability ∝ exp(-L/temperature) (Gumbel top-k, without replacement)
 /// moves the samples towards that target at the cost of one batched pass of the policy and
-/// the two forward models. `temperature` 0 keeps the `n` lowest.
+/// the two forward models. `temperature` 0 keeps the `n` lowest. With `prior`, the simple
+/// generator's state without its noise (centred behind the object, facing the push) is one
+/// more proposal: where the cGAN's states are weak (a plain box, a cylinder) the forward models
+/// can pick the hand-made one, and where they are strong (a sliding or heavy box) they need not.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Selection {
     pub proposals: usize,
     pub temperature: f64,
+    pub prior: bool,
 }
 
 impl Selection {
     /// The shipped setting (BENCHMARKS.md, "Learned guidance": measured against others).
-    pub const DEFAULT: Selection = Selection { proposals: 16, temperature: 1e-3 };
+    pub const DEFAULT: Selection = Selection { proposals: 16, temperature: 1e-3, prior: false };
 
     /// The setting a search's parameters ask for (`selection_proposals`, `selection_temperature`).
     pub fn of(params: &crate::planner::PlannerParams) -> Selection {
-        Selection { proposals: params.selection_proposals as usize, temperature: params.selection_temperature }
+        Selection { proposals: params.selection_proposals as usize, temperature: params.selection_temperature, prior: params.selection_prior }
     }
 }
 
@@ -591,12 +595,15 @@ impl Generator for LearnedGenerator {
         };
         // The dry runs at load time checked every graph at two batch sizes (so their batch
         // dimensions are dynamic); a failure here is not input-driven.
-        let local = match self.run(&cond, drawn, rng) {
+        let mut local = match self.run(&cond, drawn, rng) {
             Ok(local) => local,
             Err(e) => panic!("generator {} failed at run time: {e}", self.spec.file.display()),
         };
+        if self.selection.is_some_and(|s| s.prior) {
+            local.push(query.object.relative(&self.fallback.centred(query)));
+        }
         let chosen: Vec<usize> = match (self.selection, self.scorer.as_mut()) {
-            (Some(sel), Some(scorer)) if drawn > n => match scorer.expected_distance(&cond, &local) {
+            (Some(sel), Some(scorer)) if local.len() > n => match scorer.expected_distance(&cond, &local) {
                 Ok(loss) => {
                     select_low_loss(&loss, sel.temperature, n, rng)
                 }

@@ -29,16 +29,32 @@ fn extent_along(half: [f64; 2], dir: [f64; 2]) -> f64 {
     half[0] * dir[0].abs() + half[1] * dir[1].abs()
 }
 
+impl SimpleGenerator {
+    /// The state behind the object for a push along `heading` (world), shifted `lateral` m to
+    /// the left of the push line and turned `yaw_offset` rad from facing along it.
+    fn behind(&self, q: &ObjectQuery, heading: f64, lateral: f64, yaw_offset: f64) -> Pose2 {
+        let dir = [heading.cos(), heading.sin()];
+        let local = q.object.rotate_into(dir);
+        let back = extent_along(q.properties.half_extents, local) + self.clearance + self.push_face;
+        Pose2::new(q.object.x - back * dir[0] - lateral * dir[1], q.object.y - back * dir[1] + lateral * dir[0], wrap_angle(heading + yaw_offset))
+    }
+
+    /// The generator's state without its noise: centred behind the object and facing the push
+    /// (along the object's own x when the query asks for no displacement). Draws nothing.
+    pub fn centred(&self, q: &ObjectQuery) -> Pose2 {
+        let (dx, dy) = (q.desired.x - q.object.x, q.desired.y - q.object.y);
+        let heading = if dx.hypot(dy) > 1e-9 { dy.atan2(dx) } else { q.object.yaw };
+        self.behind(q, heading, 0.0, 0.0)
+    }
+}
+
 impl Generator for SimpleGenerator {
     fn sample(&mut self, q: &ObjectQuery, rng: &mut dyn RngCore) -> Pose2 {
         let (dx, dy) = (q.desired.x - q.object.x, q.desired.y - q.object.y);
         let heading = if dx.hypot(dy) > 1e-9 { dy.atan2(dx) } else { rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI) };
-        let dir = [heading.cos(), heading.sin()];
-        let local = q.object.rotate_into(dir);
-        let back = extent_along(q.properties.half_extents, local) + self.clearance + self.push_face;
         let lateral = self.lateral_sd * standard_normal(rng);
-        let yaw = heading + self.yaw_sd * standard_normal(rng);
-        Pose2::new(q.object.x - back * dir[0] - lateral * dir[1], q.object.y - back * dir[1] + lateral * dir[0], wrap_angle(yaw))
+        let yaw_offset = self.yaw_sd * standard_normal(rng);
+        self.behind(q, heading, lateral, yaw_offset)
     }
     fn name(&self) -> &str {
         "simple"
@@ -96,6 +112,10 @@ mod tests {
         assert!(r.y < 0.0, "robot must be on the side opposite the push: {r:?}");
         assert!((r.x - 1.0).abs() < 1e-9);
         assert!((r.yaw - std::f64::consts::FRAC_PI_2).abs() < 1e-9, "faces +y");
+        // The centred state is that noise-free sample, and it draws nothing from the stream.
+        let before = rng.clone();
+        assert_eq!(SimpleGenerator::new(0.02).centred(&q), r);
+        assert_eq!(rng, before);
     }
 
     #[test]

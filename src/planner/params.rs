@@ -110,6 +110,10 @@ pub struct PlannerParams {
     /// ... and the temperature of that choice: each is kept with probability ∝ exp(-L/T),
     /// without replacement. 0 keeps the lowest; the cGAN's training target (MCMC) has T = 0.005.
     pub selection_temperature: f64,
+    /// ... and whether the hand-made state (the simple generator's, centred behind the object
+    /// and facing the push, without its noise) competes among the cGAN's proposals under the
+    /// same loss: the forward models then choose between learned and hand-made states.
+    pub selection_prior: bool,
 }
 
 impl Default for PlannerParams {
@@ -144,6 +148,7 @@ impl Default for PlannerParams {
             iteration_streams: false,
             selection_proposals: crate::guidance::onnx::Selection::DEFAULT.proposals as u32,
             selection_temperature: crate::guidance::onnx::Selection::DEFAULT.temperature,
+            selection_prior: crate::guidance::onnx::Selection::DEFAULT.prior,
         }
     }
 }
@@ -229,7 +234,9 @@ mod tests {
         assert_eq!(crate::guidance::onnx::Selection::of(&p), crate::guidance::onnx::Selection::DEFAULT);
         let sel = toml::from_str::<PlannerParams>("selection_temperature = 0.005\nselection_proposals = 32\n").unwrap();
         sel.validate().unwrap();
-        assert_eq!(crate::guidance::onnx::Selection::of(&sel), crate::guidance::onnx::Selection { proposals: 32, temperature: 0.005 });
+        assert_eq!(crate::guidance::onnx::Selection::of(&sel), crate::guidance::onnx::Selection { proposals: 32, temperature: 0.005, prior: false });
+        let prior = toml::from_str::<PlannerParams>("selection_prior = true\n").unwrap();
+        assert!(crate::guidance::onnx::Selection::of(&prior).prior);
         assert!(toml::from_str::<PlannerParams>("selection_proposals = 0\n").unwrap().validate().is_err());
         assert!(toml::from_str::<PlannerParams>("selection_temperature = -1.0\n").unwrap().validate().is_err());
     }
