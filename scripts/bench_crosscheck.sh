@@ -6,12 +6,13 @@
 # turns the records into the open-loop transfer rate (every action still valid and every target
 # in its goal) among the solved plans, with 95 % Wilson intervals.
 #   scripts/bench_crosscheck.sh [SEEDS] [STEP_LIMIT] [SCENE[:STEPS]...]
-# Defaults: seeds 1..8, a search budget of 1000000 steps (and shortcutting within half the
-# search's steps), the six shipped slalom/wall/abc scenes, abc and dual_slalom with 5000000
+# Defaults: seeds 1..8, a search budget of 1000000 steps (shortcutting with the planner's own
+# budget, as many steps as the search took), the six shipped slalom/wall/abc scenes, abc and dual_slalom with 5000000
 # (their searches need a few million steps: within one million dual_slalom solved none of 8).
 # SCENE:STEPS gives a scene its own budget. The budget is in steps, not seconds, so that the
 # same seeds give the same plans on any machine; each record carries its plan's budget. Plans
-# are planned on one thread; the default study takes about 1.5 hours on one core.
+# are planned on one thread; the default study takes about 50 minutes of one core (44 of them
+# planning), and parts of it may run side by side into one folder when their scenes differ.
 # Writes $OUT/plans/<scene>.<engine>.<seed>.plan.json, $OUT/checks/*.json (crosscheck reports),
 # $OUT/records.jsonl (one line per plan and variant), $OUT/transfer.md (the table) and, per scene,
 # $OUT/<scene>.mujoco.<seed>.rapier.svg (the crosscheck picture of its first solved MuJoCo plan
@@ -55,7 +56,8 @@ fi
 python=python3
 [[ -x .venv/bin/python ]] && python=.venv/bin/python
 mkdir -p "$out/plans" "$out/checks"
-plan_flags=(--threads 1 --time-limit 0 --param shortcut_step_ratio=0.5 --quiet)
+# The wall-clock cap off: only the step budgets bind, so the plans do not depend on the load.
+plan_flags=(--threads 1 --time-limit 0 --param shortcut_time_s=0 --quiet)
 
 # The variants of a MuJoCo plan's replay, name|flags; FRICTION_UP and FRICTION_DOWN are filled
 # in per scene from its objects' frictions.
