@@ -287,7 +287,8 @@ impl Selection {
     /// The shipped setting (BENCHMARKS.md, "Learned guidance": measured against others).
     pub const DEFAULT: Selection = Selection { proposals: 16, temperature: 1e-3, prior: false };
 
-    /// The setting a search's parameters ask for (`selection_proposals`, `selection_temperature`).
+    /// The setting a search's parameters ask for (`selection_proposals`, `selection_temperature`,
+    /// `selection_prior`).
     pub fn of(params: &crate::planner::PlannerParams) -> Selection {
         Selection { proposals: params.selection_proposals as usize, temperature: params.selection_temperature, prior: params.selection_prior }
     }
