@@ -24,17 +24,29 @@ fn box_after(engine: EngineKind, push: [f64; 4]) -> [f64; 3] {
     object_after("scenes/push_one.xml", 0, engine, [0.3, 0.0, 0.0, 1.0], push)
 }
 
-/// Object `object` of a scene after the actions `approach` and `push` (vx, vy, vyaw, seconds)
-/// from the start, in an engine: (x, y, yaw).
-fn object_after(scene: &str, object: usize, engine: EngineKind, approach: [f64; 4], push: [f64; 4]) -> [f64; 3] {
+/// The rest states after each of `actions` (vx, vy, vyaw, seconds), run in turn from a scene's
+/// start in an engine, with the start state first.
+fn rest_states(scene: &str, engine: EngineKind, actions: &[[f64; 4]]) -> Vec<nudge::physics::RestState> {
     let loaded = nudge::open_scene(&repo().join(scene), &PhysicsOverrides::default()).unwrap();
     let scene = loaded.scene.clone();
     let mut sim = open_engine(engine, &loaded, &PhysicsOverrides::default(), PropagationSettings::default()).unwrap();
-    let start = sim.start_state(&scene, &scene.start_qpos);
-    let act = |a: [f64; 4]| Action::from_duration([a[0], a[1], a[2]], a[3], scene.timestep);
-    let near = sim.propagate(&start, &act(approach)).outcome.unwrap();
-    let end = sim.propagate(&near, &act(push)).outcome.unwrap();
-    let b = end.objects[object];
+    let mut states = vec![sim.start_state(&scene, &scene.start_qpos)];
+    for a in actions {
+        let next = sim.propagate(states.last().unwrap(), &Action::from_duration([a[0], a[1], a[2]], a[3], scene.timestep)).outcome.unwrap();
+        states.push(next);
+    }
+    states
+}
+
+/// How far apart two poses (x, y, yaw) are: (position m, yaw rad).
+fn pose_gap(m: [f64; 3], r: [f64; 3]) -> (f64, f64) {
+    ((m[0] - r[0]).hypot(m[1] - r[1]), nudge::geometry::wrap_angle(m[2] - r[2]).abs())
+}
+
+/// Object `object` of a scene after the actions `approach` and `push` (vx, vy, vyaw, seconds)
+/// from the start, in an engine: (x, y, yaw).
+fn object_after(scene: &str, object: usize, engine: EngineKind, approach: [f64; 4], push: [f64; 4]) -> [f64; 3] {
+    let b = rest_states(scene, engine, &[approach, push])[2].objects[object];
     [b.x, b.y, b.yaw]
 }
 
@@ -47,31 +59,28 @@ fn mesh_robot_and_mesh_object_push_alike_in_both_engines() {
     let (approach, push) = ([0.3, 0.0, 0.0, 5.0 / 3.0], [0.0, 0.3, 0.0, 1.5]);
     let (m, r) = (object_after("scenes/paper/abc.xml", 0, EngineKind::Mujoco, approach, push), object_after("scenes/paper/abc.xml", 0, EngineKind::Rapier, approach, push));
     assert!((m[1] - 0.45).abs() > 0.05, "the push must move the letter ({m:?})");
-    let position = ((m[0] - r[0]).powi(2) + (m[1] - r[1]).powi(2)).sqrt();
-    let yaw = nudge::geometry::wrap_angle(m[2] - r[2]).abs();
+    let (position, yaw) = pose_gap(m, r);
     assert!(position < 0.015 && yaw < 0.03, "MuJoCo {m:?}, rapier {r:?}: {position:.4} m, {yaw:.4} rad");
 }
 
 /// The robot's pose after an action in an engine, from the start of push_one, with each of
 /// `actions` (vx, vy, vyaw, seconds) run in turn: (x, y, yaw) after each.
 fn robot_after(engine: EngineKind, actions: &[[f64; 4]]) -> Vec<[f64; 3]> {
-    let loaded = nudge::open_scene(&repo().join("scenes/push_one.xml"), &PhysicsOverrides::default()).unwrap();
-    let scene = loaded.scene.clone();
-    let mut sim = open_engine(engine, &loaded, &PhysicsOverrides::default(), PropagationSettings::default()).unwrap();
-    let mut state = sim.start_state(&scene, &scene.start_qpos);
-    let mut poses = Vec::new();
-    for a in actions {
-        state = sim.propagate(&state, &Action::from_duration([a[0], a[1], a[2]], a[3], scene.timestep)).outcome.unwrap();
-        let moved = (state.objects[0].x - scene.start_objects[0].x).hypot(state.objects[0].y - scene.start_objects[0].y);
-        assert!(moved < 1e-4, "{engine:?} {actions:?}: the robot must not touch the box (it moved {moved:.2e} m)");
-        poses.push([state.robot.x, state.robot.y, state.robot.yaw]);
-    }
-    poses
+    let states = rest_states("scenes/push_one.xml", engine, actions);
+    let start = states[0].objects[0];
+    states[1..]
+        .iter()
+        .map(|state| {
+            let moved = state.objects[0].position_distance(&start);
+            assert!(moved < 1e-4, "{engine:?} {actions:?}: the robot must not touch the box (it moved {moved:.2e} m)");
+            [state.robot.x, state.robot.y, state.robot.yaw]
+        })
+        .collect()
 }
 
 /// docs/engines.md "How close the engines are": away from contact the two robots follow the same
 /// path. Both turn about the body origin (rapier's drive measures and pushes there); a pure turn
-/// ends within 0.05 mm and 0.2 mrad, a transit sideways leaves rapier's robot turned by about
+/// ends within 0.02 mm and 0.2 mrad, a transit sideways leaves rapier's robot turned by about
 /// 1 mrad (MuJoCo's 0.03: its implicit integration answers the off-centre mass at once).
 #[test]
 fn away_from_contact_both_engines_move_the_robot_alike() {
@@ -84,8 +93,7 @@ fn away_from_contact_both_engines_move_the_robot_alike() {
     for actions in cases {
         let (m, r) = (robot_after(EngineKind::Mujoco, actions), robot_after(EngineKind::Rapier, actions));
         for (m, r) in m.iter().zip(&r) {
-            let position = ((m[0] - r[0]).powi(2) + (m[1] - r[1]).powi(2)).sqrt();
-            let yaw = nudge::geometry::wrap_angle(m[2] - r[2]).abs();
+            let (position, yaw) = pose_gap(*m, *r);
             println!("{actions:?}: {position:.2e} m, {yaw:.2e} rad");
             assert!(position < 1e-4 && yaw < 2e-3, "{actions:?}: MuJoCo {m:?}, rapier {r:?}: {position:.2e} m, {yaw:.2e} rad");
         }
@@ -102,8 +110,7 @@ fn a_box_pushed_by_the_same_action_ends_within_the_documented_tolerance_in_both_
         let (m, r) = (box_after(EngineKind::Mujoco, push), box_after(EngineKind::Rapier, push));
         let moved = ((m[0] - 0.4).powi(2) + m[1].powi(2)).sqrt();
         assert!(moved > 0.04, "{push:?}: the push must move the box ({m:?})");
-        let position = ((m[0] - r[0]).powi(2) + (m[1] - r[1]).powi(2)).sqrt();
-        let yaw = nudge::geometry::wrap_angle(m[2] - r[2]).abs();
+        let (position, yaw) = pose_gap(m, r);
         assert!(position < 0.015 && yaw < 0.03, "{push:?}: MuJoCo {m:?}, rapier {r:?}: {position:.4} m, {yaw:.4} rad");
     }
 }
