@@ -27,22 +27,20 @@ step_limit="${2:-1000000}"
 shift 2 2>/dev/null || shift $#
 scenes=("$@")
 (( ${#scenes[@]} )) || scenes=(scenes/slalom.xml scenes/slalom_slippery.xml scenes/long_slalom.xml scenes/movable_wall.xml scenes/abc.xml:5000000 scenes/dual_slalom.xml:5000000)
-# SCENE:STEPS -> the scene's own budget.
-declare -A budget=()
+# SCENE:STEPS -> the scene's own budget. Files and records are named by the scene's file name,
+# so two scenes must not share one (scenes/slalom.xml and scenes/paper/slalom.xml: run them into
+# two NUDGE_CROSSCHECK_OUT folders).
+declare -A budget=() seen=()
 for i in "${!scenes[@]}"; do
     entry="${scenes[$i]}"
     if [[ "$entry" == *.xml:* ]]; then
         scenes[$i]="${entry%:*}"
         budget["${entry%:*}"]="${entry##*:}"
     fi
-    [[ -f "${scenes[$i]}" ]] || { echo "scripts/bench_crosscheck.sh: ${scenes[$i]}: no such scene" >&2; exit 2; }
-    [[ "${budget[${scenes[$i]}]:-$step_limit}" =~ ^[0-9]+$ ]] || { echo "scripts/bench_crosscheck.sh: $entry: the budget must be a whole number of steps" >&2; exit 2; }
-done
-# Files and records are named by the scene's file name, so two scenes must not share one
-# (scenes/slalom.xml and scenes/paper/slalom.xml: run them into two NUDGE_CROSSCHECK_OUT folders).
-declare -A seen=()
-for scene in "${scenes[@]}"; do
+    scene="${scenes[$i]}"
     name="$(basename "$scene" .xml)"
+    [[ -f "$scene" ]] || { echo "scripts/bench_crosscheck.sh: $scene: no such scene" >&2; exit 2; }
+    [[ "${budget[$scene]:-$step_limit}" =~ ^[0-9]+$ ]] || { echo "scripts/bench_crosscheck.sh: $entry: the budget must be a whole number of steps" >&2; exit 2; }
     [[ -z "${seen[$name]:-}" ]] || { echo "scripts/bench_crosscheck.sh: $scene and ${seen[$name]} have the same name '$name'; run them into two NUDGE_CROSSCHECK_OUT folders" >&2; exit 2; }
     seen[$name]="$scene"
 done
