@@ -1,6 +1,7 @@
 """`nudge plan --threads N` against one thread, side by side in one run.
 
     python3 scripts/bench_threads.py [--scenes scenes/slalom.xml,...] [--seeds 10] [--threads 2]
+                                     [--repeats 1] [--no-plain]
                                      [--param KEY=VALUE ...] [--out results/threads.jsonl]
 
 For every scene and seed 1..S, plans three times, one run after the other (so machine load
@@ -13,6 +14,11 @@ It prints per scene the median wall-clock time to the first solution, MuJoCo ste
 iterations to it, and the ratios 1s / N (the speed-up on the same search) and 1 / N (against
 the plain search). Each run is appended to --out as one JSON line. Exits 2 on bad input, 1
 when N threads and 1s give different plans.
+
+--repeats R runs 1s and N R times each, alternating (1s, N, 1s, N, ...), and takes a seed's
+fastest run of each: on a shared virtual machine the same search on one idle core varies by
+some 20 % from run to run, and the fastest run is the one least slowed by what else ran.
+--no-plain leaves out the plain search (its columns print as nan).
 """
 import argparse, json, os, statistics, subprocess, sys, tempfile
 
@@ -57,11 +63,13 @@ def main():
     ap.add_argument("--scenes", default="scenes/slalom.xml,scenes/long_slalom.xml,scenes/abc.xml")
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument("--no-plain", action="store_true")
     ap.add_argument("--param", action="append", default=[])
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
-    if a.seeds < 1 or a.threads < 2:
-        fail("need --seeds >= 1 and --threads >= 2")
+    if a.seeds < 1 or a.threads < 2 or a.repeats < 1:
+        fail("need --seeds >= 1, --threads >= 2 and --repeats >= 1")
     if not os.path.exists(NUDGE):
         fail(f"{NUDGE} is missing: run cargo build --release first")
     scenes = [s for s in a.scenes.split(",") if s]
@@ -76,12 +84,20 @@ def main():
         for scene in scenes:
             runs = {"1": [], "1s": [], n: []}
             for seed in range(1, a.seeds + 1):
-                for mode in ("1", "1s", n):
+                modes = ([] if a.no_plain else ["1"]) + ["1s", n] * a.repeats
+                fastest = {}
+                for mode in modes:
                     r = plan(scene, seed, mode, a.param, tmp)
                     r["params"] = a.param
                     if a.out:
                         with open(a.out, "a") as f:
                             f.write(json.dumps({k: v for k, v in r.items() if k not in ("actions", "qpos")}) + "\n")
+                    if mode in fastest and fastest[mode]["qpos"] != r["qpos"]:
+                        print(f"bench_threads.py: {scene} seed {seed}: two runs of mode {mode} give different plans", file=sys.stderr)
+                        differs += 1
+                    if mode not in fastest or (r["solved"] and r["first_solution_time_s"] < fastest[mode]["first_solution_time_s"]):
+                        fastest[mode] = r
+                for mode, r in fastest.items():
                     runs[mode].append(r)
                 if runs["1s"][-1]["qpos"] != runs[n][-1]["qpos"]:
                     print(f"bench_threads.py: {scene} seed {seed}: {n} threads and one thread with iteration streams give different plans", file=sys.stderr)
@@ -89,6 +105,8 @@ def main():
             def med(mode, k):
                 # Unsolved runs count as infinite (a censored median).
                 return median([r[k] if r["solved"] else float("inf") for r in runs[mode]])
+            if a.no_plain:
+                runs["1"] = []
             t = {m: med(m, "first_solution_time_s") for m in runs}
             steps = {m: med(m, "first_solution_mj_steps") for m in runs}
             its = {m: med(m, "first_solution_iteration") for m in runs}

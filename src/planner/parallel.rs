@@ -2,7 +2,7 @@
 //!
 //! Iteration j draws from a random stream of its own (ChaCha8 from the seed, on stream
 //! 1 + j), so what it does depends only on that stream and on the tree it reads. The threads
-//! run iterations ahead of time (at most two per thread ahead of the next one to be added),
+//! run iterations ahead of time (at most [`AHEAD_PER_THREAD`] per thread ahead of the next one to be added),
 //! each against the tree as it stands when it starts, and the calling thread adds them to the
 //! tree strictly in order. Before adding iteration j it checks whether the nodes added since j
 //! read the tree would have changed j's choices (a nearer slice, or a nearer node in the chosen
@@ -23,6 +23,14 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::collections::BTreeMap;
 use std::sync::{Condvar, Mutex, RwLock};
+
+/// How many iterations per thread may run ahead of the next one to be added. A wider window
+/// keeps the threads busy while the calling thread adds (and reruns) in order; a narrower one
+/// runs fewer iterations against a stale tree, which then run again. Measured on slalom, seeds
+/// 1-10, two threads (BENCHMARKS.md, "One search on several cores"): 2 left the helper waiting
+/// 15 % of the time, 4 next to never, for reruns of 6-7 % of the iterations instead of 5 %.
+/// It changes only the speed: the plan is the same for any window.
+pub(crate) const AHEAD_PER_THREAD: u64 = 4;
 
 /// The random stream of iteration `index` of a parallel search: ChaCha8 from the seed, on
 /// stream `index + 1` (stream 0 is the search's own, which shortcutting goes on using).
@@ -129,7 +137,7 @@ fn lock(m: &Mutex<Schedule>) -> std::sync::MutexGuard<'_, Schedule> {
 /// [`super::search_loop`] with `helpers` running iterations ahead beside the search's own
 /// explorer.
 pub(crate) fn search_loop(algorithm: Algorithm, search: &mut Search, helpers: &mut [Explorer], seed: u64, progress: &mut dyn Progress) {
-    let ahead = 2 * (helpers.len() as u64 + 1);
+    let ahead = AHEAD_PER_THREAD * (helpers.len() as u64 + 1);
     let own_rng = search.rng.clone();
     let base = Counts::of(&search.ex);
     let mut committed = Counts::default();
