@@ -484,6 +484,53 @@ fn plan_quality_compares_two_record_files_cell_by_cell() {
     assert_eq!(script("plan_quality.py", &[&after]).code, 2);
 }
 
+#[test]
+fn bench_reshortcut_plans_the_recorded_searches_again_and_shortcuts_them_per_chain() {
+    let r = reference();
+    let t = TempDir::new("reshortcut");
+    let file = r.file.display().to_string();
+    let scenes = repo().join("scenes").display().to_string();
+    let out_file = t.join("out.jsonl");
+    let args = |records: &str| -> Vec<String> {
+        strings(&["--records", records, "--configuration", "slice-rrt:simple", "--scenes", "push_one", "--scene-dir", &scenes, "--trials", "2", "--chains", "naive", "none", "--out", &out_file.display().to_string()])
+    };
+    let a = args(&file);
+    let out = script("bench_reshortcut.py", &a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(out.code, 0, "{out:?}");
+    assert!(out.stdout.lines().any(|l| l.starts_with("| `push_one` | 2 |")), "{out:?}");
+    let rows = lines(&out_file);
+    let solved: Vec<&Value> = r.raw.iter().filter(|x| x["configuration"] == "slice-rrt:simple" && x["solved"] == true).collect();
+    assert_eq!(rows.len(), solved.len().min(2));
+    for (row, record) in rows.iter().zip(&solved) {
+        // The search is the recorded one, and the empty chain leaves the raw plan as it is.
+        assert_eq!(row["same_search"], true, "{row}");
+        assert_eq!(row["seed"], record["seed"], "{row}");
+        assert_eq!(row["first_solution_mj_steps"], record["first_solution_mj_steps"], "{row}");
+        assert_eq!(row["chains"]["none"]["plan_actions"], row["raw_actions"], "{row}");
+        let naive = row["chains"]["naive"]["plan_actions"].as_u64().unwrap();
+        assert!(naive <= row["raw_actions"].as_u64().unwrap(), "{row}");
+        assert!(row["chains"]["naive"]["mj_steps"].as_u64().unwrap() <= row["chains"]["naive"]["budget_steps"].as_u64().unwrap(), "{row}");
+    }
+    // A record whose search is not what the seed gives: named, exit 1.
+    let mut changed = r.raw.clone();
+    let first = changed.iter().position(|x| x["configuration"] == "slice-rrt:simple" && x["solved"] == true).unwrap();
+    let steps = changed[first]["first_solution_mj_steps"].as_u64().unwrap();
+    changed[first]["first_solution_mj_steps"] = Value::from(steps + 1);
+    let other = t.join("changed.jsonl");
+    std::fs::write(&other, changed.iter().map(|x| format!("{x}\n")).collect::<String>()).unwrap();
+    let a = args(&other.display().to_string());
+    let differs = script("bench_reshortcut.py", &a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(differs.code, 1, "{differs:?}");
+    assert!(differs.stderr.contains("the search is not the recorded one"), "{differs:?}");
+    // Bad input: exit 2, naming what is wrong.
+    let missing = script("bench_reshortcut.py", &["--records", &file, "--scenes", "no_such_scene", "--scene-dir", &scenes]);
+    assert_eq!(missing.code, 2, "{missing:?}");
+    assert!(missing.stderr.contains("no_such_scene.xml: no such scene"), "{missing:?}");
+    std::fs::write(t.join("bad.jsonl"), "not json\n").unwrap();
+    let bad = script("bench_reshortcut.py", &["--records", &t.join("bad.jsonl").display().to_string()]);
+    assert_eq!(bad.code, 2, "{bad:?}");
+}
+
 // ---------------------------------------------------------------------------------------------
 // bad input: exit 2, one line naming what is wrong, no trial run
 
