@@ -37,13 +37,25 @@ def fmt(x, digits=0):
     return f"{x:.{digits}f}" if digits else f"{x:.0f}"
 
 
-def main(path):
+def read(path):
+    """The records of a file, by (scene, configuration); exits 2 naming the file when it is not one."""
     cells = defaultdict(list)
-    for line in open(path):
-        if line.strip():
-            r = json.loads(line)
-            if r.get("exit_reason") != "interrupted":
-                cells[(r["scene"], r["configuration"])].append(r)
+    try:
+        with open(path) as f:
+            for n, line in enumerate(f, 1):
+                if line.strip():
+                    r = json.loads(line)
+                    if r.get("exit_reason") != "interrupted":
+                        cells[(r["scene"], r["configuration"])].append(r)
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
+        where = f" line {n}" if "n" in locals() else ""
+        print(f"paper_comparison.py: {path}{where}: not a records file ({e})", file=sys.stderr)
+        sys.exit(2)
+    return cells
+
+
+def main(path):
+    cells = read(path)
     configs = [c for c in ORDER if any(k[1] == c for k in cells)] + sorted({k[1] for k in cells} - set(ORDER))
     print("| scene | configuration | solved | iterations to a first solution | seconds | MuJoCo steps | plan actions |")
     print("| :-- | :-- | --: | --: | --: | --: | --: |")
@@ -65,4 +77,7 @@ def main(path):
 
 
 if __name__ == "__main__":
+    if len(sys.argv) > 2 or (len(sys.argv) == 2 and sys.argv[1].startswith("-")):
+        print("usage: " + __doc__.strip().splitlines()[2].strip(), file=sys.stderr)
+        sys.exit(2)
     main(sys.argv[1] if len(sys.argv) > 1 else "results/paper.jsonl")
