@@ -5,8 +5,8 @@
         [--scene-dir scenes/paper] [--jobs 2] [--out results/reshortcut.jsonl]
 
 For each scene, takes the first T solved trials of the configuration in a `bench run` records
-file, plans each trial's seed again with `shortcutters=none` (one thread, `--time-limit 0
---step-limit 5000000`) and checks that the search is the recorded one (same first-solution
+file, plans each trial's seed again with `shortcutters=none` (one thread, `--time-limit 0`, the
+record's step cap and iteration budget) and checks that the search is the recorded one (same first-solution
 iteration and MuJoCo steps). Then it shortcuts that raw plan with `nudge shortcut` once per
 chain (`--param shortcutters=CHAIN`, the default budget: `shortcut_step_ratio` times the
 search's steps) and prints per scene and chain the median plan actions and motion time. Each
@@ -36,7 +36,8 @@ def trial(scene_file, record, chains, tmp):
     seed = record["seed"]
     raw = os.path.join(tmp, f"{record['scene']}_{seed}_raw.json")
     run([NUDGE, "plan", scene_file, "--seed", str(seed), "--threads", "1", "--time-limit", "0",
-         "--step-limit", "5000000", "--algorithm", record["algorithm"], "--guidance", record["guidance"],
+         "--step-limit", str(record.get("step_cap") or 0), "--iterations", str(record.get("max_iterations") or 10000),
+         "--algorithm", record["algorithm"], "--guidance", record["guidance"],
          "--param", "shortcutters=none", "--out", raw, "--quiet"])
     s = json.load(open(raw))["stats"]
     out = {"scene": record["scene"], "configuration": record["configuration"], "trial": record["trial"],

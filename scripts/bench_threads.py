@@ -105,8 +105,6 @@ def main():
             def med(mode, k):
                 # Unsolved runs count as infinite (a censored median).
                 return median([r[k] if r["solved"] else float("inf") for r in runs[mode]])
-            if a.no_plain:
-                runs["1"] = []
             t = {m: med(m, "first_solution_time_s") for m in runs}
             steps = {m: med(m, "first_solution_mj_steps") for m in runs}
             its = {m: med(m, "first_solution_iteration") for m in runs}

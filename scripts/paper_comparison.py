@@ -40,6 +40,7 @@ def fmt(x, digits=0):
 def read(path):
     """The records of a file, by (scene, configuration); exits 2 naming the file when it is not one."""
     cells = defaultdict(list)
+    n = 0
     try:
         with open(path) as f:
             for n, line in enumerate(f, 1):
@@ -48,7 +49,7 @@ def read(path):
                     if r.get("exit_reason") != "interrupted":
                         cells[(r["scene"], r["configuration"])].append(r)
     except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
-        where = f" line {n}" if "n" in locals() else ""
+        where = f" line {n}" if n else ""
         print(f"paper_comparison.py: {path}{where}: not a records file ({e})", file=sys.stderr)
         sys.exit(2)
     return cells

@@ -27,8 +27,8 @@ use std::sync::{Condvar, Mutex, RwLock};
 /// How many iterations per thread may run ahead of the next one to be added. A wider window
 /// keeps the threads busy while the calling thread adds (and reruns) in order; a narrower one
 /// runs fewer iterations against a stale tree, which then run again. Measured on slalom, seeds
-/// 1-10, two threads (BENCHMARKS.md, "One search on several cores"): 2 left the helper waiting
-/// 15 % of the time, 4 next to never, for reruns of 6-7 % of the iterations instead of 5 %.
+/// 1-10, two threads (BENCHMARKS.md §9, "One search on several cores"): 2 left the helper
+/// waiting 15 % of the time, 4 next to never, and 4 gave the best speed-up of 1, 2, 3, 4 and 6.
 /// It changes only the speed: the plan is the same for any window.
 pub(crate) const AHEAD_PER_THREAD: u64 = 4;
 
