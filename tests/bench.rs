@@ -210,6 +210,10 @@ fn resume_adds_the_missing_trials_and_gives_the_same_records_and_summary() {
     assert_eq!(first.len(), 4);
     let out = bench_run(&file, TRIALS, 2, &["--resume"]);
     assert_eq!(trials_run(&out), 4, "resume runs only the 4 missing trials: {out:?}");
+    // Standard error is a pipe here, not a terminal: a log gets a line per finished trial.
+    let progress: Vec<&str> = out.stderr.lines().filter(|l| l.starts_with("[0:") && l.contains("/4 trials")).collect();
+    assert_eq!(progress.len(), 4, "a progress line per trial: {out:?}");
+    assert!(progress[3].contains(" 4/4 trials  last: push_one "), "{out:?}");
     let all = lines(&file);
     assert_eq!(all.len(), 8, "no finished trial is run again");
     assert_eq!(all[..4], first[..], "resume appends; the first run's lines stay as they were");

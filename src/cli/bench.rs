@@ -1,6 +1,5 @@
 use super::{Outcome, PhysicsArgs};
 use clap::{Args, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
 use nudge::bench::io::RecordFormat;
 use nudge::bench::record::{ExitReason, TrialRecord};
 use nudge::bench::run::{self as bench_run, BenchPlan};
@@ -289,28 +288,21 @@ fn run_trials(args: RunArgs) -> Result<Outcome, nudge::Error> {
         .append(true)
         .open(&args.records)
         .map_err(|e| nudge::Error::Io { path: args.records.clone(), message: format!("cannot open the records: {e}") })?;
-    let bar = (!args.quiet).then(|| {
-        let b = ProgressBar::new(total_here as u64);
-        b.set_style(ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} trials  {msg}").expect("valid").progress_chars("=> "));
-        b
-    });
+    let bar = super::progress::Progress::new(args.quiet, total_here as u64, "trials", true, "{elapsed_precise} [{bar:30}] {pos}/{len} trials  {msg}");
     let solved = std::sync::atomic::AtomicUsize::new(0);
+    let finished = std::sync::atomic::AtomicUsize::new(0);
     let ran = bench_run::run(&plan, &stop, &|r: &TrialRecord| {
         // One line, flushed at once: Ctrl-C (or a crash) keeps every finished trial.
         nudge::bench::io::append_jsonl(&args.records, r).map_err(|e| e.to_string())?;
         if r.solved {
             solved.fetch_add(1, Ordering::Relaxed);
         }
-        if let Some(b) = &bar {
-            b.inc(1);
-            b.set_message(format!("last: {} {} trial {} {}", r.scene, r.configuration, r.trial, if r.solved { "solved" } else { "unsolved" }));
-        }
+        let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
+        bar.event(n as u64, || format!("last: {} {} trial {} {}", r.scene, r.configuration, r.trial, if r.solved { "solved" } else { "unsolved" }));
         Ok(())
     })
     .map_err(usage)?;
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
+    bar.finish();
     if !args.quiet {
         eprintln!("{} trials run ({} solved), appended to {}", ran, solved.into_inner(), args.records.display());
     }

@@ -1,6 +1,5 @@
 use super::Outcome;
 use clap::{Args, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
 use nudge::datagen::{self, DatagenSettings, Ranges};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -106,19 +105,9 @@ pub fn run(args: DatagenArgs) -> Result<Outcome, nudge::Error> {
         let stop = stop.clone();
         let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
     }
-    let bar = (!args.quiet).then(|| {
-        let b = ProgressBar::new(settings.shard_samples() as u64);
-        b.set_style(ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} samples ({per_sec}, eta {eta})").expect("valid").progress_chars("=> "));
-        b
-    });
-    let report = datagen::generate(&settings, &out, &stop, &|n| {
-        if let Some(b) = &bar {
-            b.set_position(n as u64);
-        }
-    })?;
-    if let Some(b) = &bar {
-        b.finish_and_clear();
-    }
+    let bar = super::progress::Progress::new(args.quiet, settings.shard_samples() as u64, "samples", true, "{elapsed_precise} [{bar:30}] {pos}/{len} samples ({per_sec}, eta {eta})");
+    let report = datagen::generate(&settings, &out, &stop, &|n| bar.update(n as u64, String::new))?;
+    bar.finish();
     if !args.quiet {
         eprintln!("wrote {} ({} samples, {} valid{})", out.display(), report.samples, report.valid, if report.interrupted { ", interrupted: the tasks finished before Ctrl-C" } else { "" });
     }

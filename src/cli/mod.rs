@@ -28,6 +28,7 @@ mod inspect;
 pub mod output;
 mod physics_args;
 mod plan;
+mod progress;
 mod render;
 mod replay;
 mod robot;

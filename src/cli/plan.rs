@@ -1,6 +1,5 @@
 use super::{EngineArg, Outcome, PhysicsArgs};
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 use nudge::physics::{open_engine, Engine, Propagator};
 use nudge::plan::{self, Plan, PlanAction};
 use nudge::planner::{self, Algorithm, Guidance, PlannerParams, Progress};
@@ -158,21 +157,16 @@ fn param_value(v: &str) -> toml::Value {
 }
 
 struct Bar {
-    bar: Option<ProgressBar>,
+    bar: super::progress::Progress,
     total: u64,
 }
 
 impl Progress for Bar {
     fn iteration(&mut self, iteration: u64, nodes: usize, slices: usize, best: f64) {
-        if let Some(b) = &self.bar {
-            b.set_position(iteration.min(self.total));
-            b.set_message(format!("nodes {nodes}  slices {slices}  goal distance {best:.3} m"));
-        }
+        self.bar.update(iteration.min(self.total), || format!("nodes {nodes}  slices {slices}  goal distance {best:.3} m"));
     }
     fn message(&mut self, text: &str) {
-        if let Some(b) = &self.bar {
-            b.println(text);
-        }
+        self.bar.println(text);
     }
 }
 
@@ -256,13 +250,7 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
         // handler cannot be installed; the planner checks the flag every iteration.
         let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
     }
-    let bar = if args.quiet {
-        None
-    } else {
-        let b = ProgressBar::new(params.iterations);
-        b.set_style(ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} it  {msg}").expect("valid template").progress_chars("=> "));
-        Some(b)
-    };
+    let bar = super::progress::Progress::new(args.quiet, params.iterations, "it", false, "{elapsed_precise} [{bar:30}] {pos}/{len} it  {msg}");
     let mut progress = Bar { bar, total: params.iterations };
     let mut sim = open_engine(engine, &loaded, &overrides, settings)?;
     let mut helper_sims: Vec<Box<dyn Engine>> = (1..threads).map(|_| open_engine(engine, &loaded, &overrides, settings)).collect::<Result<_, _>>()?;
@@ -272,9 +260,7 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
         .map(|(sim, (generator, policy))| (sim.as_mut() as &mut (dyn Propagator + Send), Guidance { name: guidance_name.clone(), generator: generator.as_mut(), policy: policy.as_mut() }))
         .collect();
     let result = planner::plan_parallel(args.algorithm, &loaded.scene, sim.as_mut(), guidance, helpers, &params, args.seed, &stop, &mut progress);
-    if let Some(b) = &progress.bar {
-        b.finish_and_clear();
-    }
+    progress.bar.finish();
 
     let names: Vec<String> = scene.objects.iter().map(|o| o.name.clone()).collect();
     let actions: Vec<PlanAction> = result.actions.iter().map(|s| PlanAction::new(s.kind, &s.action, s.settle_steps, &s.end, &names)).collect();
