@@ -6,9 +6,7 @@
 //! each against the tree as it stands when it starts, and the calling thread adds them to the
 //! tree strictly in order. Before adding iteration j it checks whether the nodes added since j
 //! read the tree would have changed j's choices (a nearer slice, or a nearer node in the chosen
-//! slice: [`Read::still_holds`]); if so, it runs j again against the tree as it is now. A
-//! helper looking for work makes the same check on the iterations that wait their turn, and runs
-//! the lowest one that no longer holds again at once, off the calling thread's path. So the
+//! slice: [`Read::still_holds`]); if so, it runs j again against the tree as it is now. So the
 //! tree grows exactly as it would if one thread ran the iterations one after the other: the same
 //! seed gives the same plan whatever the number of threads (two or more; one thread runs the
 //! plain search, on a single stream), on any machine and under any load.
@@ -130,20 +128,10 @@ struct Schedule {
     done: BTreeMap<u64, Done>,
     /// Iterations run on all threads (ahead of time and again included).
     runs: u64,
-    /// Iterations a helper ran again before their turn came, because the nodes added since
-    /// they read the tree changed their choice.
-    early_reruns: u64,
 }
 
 fn lock(m: &Mutex<Schedule>) -> std::sync::MutexGuard<'_, Schedule> {
     m.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-/// The lowest iteration run and not yet added whose choice the nodes added since it read the
-/// tree have changed (it would run again at its turn anyway).
-fn stale(s: &Schedule, tree: &RwLock<Tree>) -> Option<u64> {
-    let t = tree.read().unwrap_or_else(|e| e.into_inner());
-    s.done.iter().find(|(_, d)| !d.read.still_holds(&t)).map(|(k, _)| *k)
 }
 
 /// [`super::search_loop`] with `helpers` running iterations ahead beside the search's own
@@ -155,38 +143,27 @@ pub(crate) fn search_loop(algorithm: Algorithm, search: &mut Search, helpers: &m
     let mut committed = Counts::default();
     let placeholder = search.fresh_tree();
     let tree = RwLock::new(std::mem::replace(&mut search.tree, placeholder));
-    let schedule = Mutex::new(Schedule { next_claim: 0, next_commit: 0, limit: search.params.iterations, stop: false, done: BTreeMap::new(), runs: 0, early_reruns: 0 });
+    let schedule = Mutex::new(Schedule { next_claim: 0, next_commit: 0, limit: search.params.iterations, stop: false, done: BTreeMap::new(), runs: 0 });
     let changed = Condvar::new();
     std::thread::scope(|scope| {
         for helper in helpers.iter_mut() {
             let (tree, schedule, changed) = (&tree, &schedule, &changed);
             scope.spawn(move || loop {
-                let claim = {
+                let index = {
                     let mut s = lock(schedule);
-                    loop {
-                        if s.stop {
-                            break None;
-                        }
-                        // An iteration that ran but whose choice the nodes added since have
-                        // changed runs again now, off the calling thread's path (the lowest
-                        // first: its turn comes soonest); else the next one ahead.
-                        if let Some(k) = stale(&s, tree) {
-                            s.done.remove(&k);
-                            break Some((k, true));
-                        }
-                        if s.next_claim < s.limit && s.next_claim < s.next_commit + ahead {
-                            s.next_claim += 1;
-                            break Some((s.next_claim - 1, false));
-                        }
+                    while !s.stop && (s.next_claim >= s.limit || s.next_claim >= s.next_commit + ahead) {
                         s = changed.wait(s).unwrap_or_else(|e| e.into_inner());
                     }
+                    if s.stop {
+                        break;
+                    }
+                    s.next_claim += 1;
+                    s.next_claim - 1
                 };
-                let Some((index, again)) = claim else { break };
                 let done = run(algorithm, helper, tree, seed, index);
                 let mut s = lock(schedule);
                 s.done.insert(index, done);
                 s.runs += 1;
-                s.early_reruns += u64::from(again);
                 drop(s);
                 changed.notify_all();
             });
@@ -243,9 +220,7 @@ pub(crate) fn search_loop(algorithm: Algorithm, search: &mut Search, helpers: &m
         lock(&schedule).stop = true;
         changed.notify_all();
     });
-    let schedule = schedule.into_inner().unwrap_or_else(|e| e.into_inner());
-    search.stats.parallel_runs += schedule.runs;
-    search.stats.parallel_reruns += schedule.early_reruns;
+    search.stats.parallel_runs += schedule.into_inner().unwrap_or_else(|e| e.into_inner()).runs;
     search.tree = tree.into_inner().unwrap_or_else(|e| e.into_inner());
     committed.apply(&base, &mut search.ex);
     search.rng = own_rng;
