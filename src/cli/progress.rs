@@ -93,7 +93,7 @@ impl Progress {
         match self {
             Progress::Lines(l) => {
                 let now = Instant::now();
-                l.due(now);
+                // The next timed line comes `LOG_EVERY` after this one.
                 *l.last.lock().unwrap_or_else(|e| e.into_inner()) = Some(now);
                 eprintln!("{}", l.line(pos, &message(), now));
             }
