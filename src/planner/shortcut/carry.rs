@@ -34,7 +34,7 @@
 //! improvement ([`super::is_improvement`]). A robot that cannot carry (a disk pushing a box)
 //! simply never gets there, and the plan stays as it was.
 
-use super::object_route::object_route;
+use super::object_route::{object_route, straight_hits_obstacle};
 use super::{correct_line, furthest_first, is_improvement, line_is_clear, line_is_free, steer_line, transit, Budget, Touch};
 use crate::geometry::Pose2;
 use crate::physics::{Contact, RestState};
@@ -126,9 +126,13 @@ pub fn run(search: &mut Search, start: &RestState, actions: &mut Vec<EdgeStep>, 
     let [through_left, through_right] = [1.0, -1.0].map(|side| through_obstacles_off_centre(search, start, &direct, side));
     let off_the_way = obstacles_off_the_way(search, start, &direct);
     let routed = routed_to_goals(search, start, &direct);
+    // Where a target's straight way to its goal runs into a wall, the orders built on the
+    // straight ways cannot land it: they are not tried, and their budget goes to the others.
+    let walled = search.scene.targets().any(|(t, _)| straight_path(search, start, t).is_some_and(|(a, b)| straight_hits_obstacle(&search.scene, t, a, b)));
+    let straight_orders = if walled { Vec::new() } else { vec![through_left, through_right, off_the_way, direct.clone()] };
     let mut tried = 0u32;
     let mut orders: Vec<Vec<Episode>> = Vec::new();
-    for order in [through_left, through_right, off_the_way, direct.clone(), merged, routed.clone(), episodes, reversed] {
+    for order in straight_orders.into_iter().chain([merged, routed.clone(), episodes]).chain((!walled).then_some(reversed)) {
         if !order.is_empty() && !orders.contains(&order) {
             orders.push(order);
         }
@@ -570,72 +574,125 @@ fn follow(search: &mut Search, from: &RestState, route: &[Pose2]) -> Option<Vec<
 /// object gets within `shortcut_tolerance` of (or that puts every target in its goal), at the
 /// robot's yaw or turned towards the waypoint; failing that, to the waypoints shifted across
 /// the direction of travel (`SHIFTS`). With `lag`, a line that leaves the object more than
-/// half the way there but short gets one more. Returns the line and the waypoint's number.
+/// half the way there but short gets one more. Once a line has let the object glide past its
+/// aim or drift aside, a line that misses is aimed again, off by its miss, at most `RE_AIMS`
+/// times. Returns the line and the waypoint's number.
 fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: usize, lag: bool, budget: &mut Budget, tried: &mut u32) -> Option<(Vec<EdgeStep>, usize)> {
     let t = episode.object;
     let o = cur.objects[t];
-    let scene = search.scene.clone();
+    let tol = search.params.shortcut_tolerance;
+    // Whether a line has let the object go as far as its aim or further and miss it (glide on
+    // past it, or drift aside), rather than fall short: from then on a line that misses is
+    // aimed again, and an invalid one (a gliding object that ran into a wall, or off the
+    // table) is tried half as far. Short misses (a heavy object, a blocked one) are not.
+    let mut glides = false;
     for shift in SHIFTS {
         for w in furthest_first(reached + 1, episode.waypoints.len()) {
             let point = episode.waypoints[w - 1];
             let heading = (point[1] - o.y).atan2(point[0] - o.x);
             let target = [point[0] - shift * heading.sin(), point[1] + shift * heading.cos()];
+            let along = |p: [f64; 2]| (p[0] - o.x) * heading.cos() + (p[1] - o.y) * heading.sin();
             for yaw in [cur.robot.yaw, facing(cur, t, point)] {
-                if budget.exhausted(search) {
-                    return None;
-                }
-                let to = carry_pose(cur, t, target, yaw);
-                if !line_is_clear(search, cur, &to) {
-                    continue;
-                }
-                *tried += 1;
-                let ch = steer_line(search, cur, &to, MOST_PER_LINE, false);
-                let Some(mut chain) = ch else { continue };
-                let Some(mut end) = chain.last().map(|s| s.end.clone()) else { continue };
-                let tol = search.params.shortcut_tolerance;
-                let off = |p: Pose2| (p.x - target[0]).hypot(p.y - target[1]);
-                // A heavy object lags behind the grasp until it rests against the palm: one more
-                // line from where it came to rest carries it the rest of the way.
-                let lagging = off(end.objects[t]) > tol && off(end.objects[t]) < 0.5 * off(o);
-                let mut aim = to;
-                if lag && lagging && chain.len() + 1 < MOST_PER_LINE {
-                    let again = carry_pose(&end, t, target, yaw);
-                    if line_is_clear(search, &end, &again) {
-                        if let Some(more) = steer_line(search, &end, &again, MOST_PER_LINE - chain.len(), false) {
-                            if let Some(s) = more.last() {
-                                end = s.end.clone();
+                // A sliding object glides on past where the robot lets it go, and a turning one
+                // drifts aside: aimed again, off by the miss (the physics measures the glide;
+                // nothing models it).
+                let mut aim = target;
+                for attempt in 0..=RE_AIMS {
+                    if budget.exhausted(search) {
+                        return None;
+                    }
+                    match carry_line(search, cur, episode, w, target, aim, yaw, lag, tried) {
+                        Line::Landed(chain) => return Some((chain, w)),
+                        Line::Missed(p) => {
+                            glides |= along(p) > along(aim) - tol;
+                            // A miss no nearer the waypoint than the object started (it glides
+                            // further than the whole line) is not one to aim out of.
+                            let nearer = (p[0] - target[0]).hypot(p[1] - target[1]) < (o.x - target[0]).hypot(o.y - target[1]) - tol;
+                            if !glides || !nearer || attempt == RE_AIMS {
+                                break;
                             }
-                            chain.extend(more);
-                            aim = again;
+                            aim = [aim[0] + target[0] - p[0], aim[1] + target[1] - p[1]];
                         }
+                        Line::Invalid if glides && attempt < RE_AIMS => aim = [0.5 * (aim[0] + o.x), 0.5 * (aim[1] + o.y)],
+                        Line::Invalid | Line::Blocked => break,
                     }
-                }
-                // A target's last waypoint is its goal's centre: anywhere in the goal will do, off
-                // its edge (where carrying the next object could nudge it out).
-                let lands = |end: &RestState| {
-                    let p = end.objects[t];
-                    let in_goal = w == episode.waypoints.len() && scene.objects[t].goal.is_some_and(|g| g.center() == point && g.contains_within(p.x, p.y, tol));
-                    off(p) <= tol || in_goal || scene.is_goal(&end.objects)
-                };
-                // Only a line whose object falls short gets the robot's correcting line.
-                let mut landed = lands(&end);
-                if !landed {
-                    if correct_line(search, &mut chain, &aim, MOST_PER_LINE).is_none() {
-                        continue;
-                    }
-                    end = chain.last().expect("a steered line").end.clone();
-                    landed = lands(&end);
-                }
-                if knocks_out(search, cur, &end, t) {
-                    continue;
-                }
-                if landed {
-                    return Some((chain, w));
                 }
             }
         }
     }
     None
+}
+
+/// How many times a carry line whose sliding object misses its waypoint is aimed again
+/// ([`carry_step`]).
+const RE_AIMS: usize = 2;
+
+/// What one carry line did.
+enum Line {
+    /// The object landed at the waypoint (or every target in its goal): the line's actions.
+    Landed(Vec<EdgeStep>),
+    /// The object came to rest here, not at the waypoint.
+    Missed([f64; 2]),
+    /// A propagation was invalid.
+    Invalid,
+    /// The robot's line is blocked, or the line knocked a placed target out of its goal.
+    Blocked,
+}
+
+/// The carry line that would put object `t`, held where it is, at `aim` (at robot yaw `yaw`),
+/// judged by where the object lands against `target`, the `w`-th waypoint shifted (see
+/// [`carry_step`]).
+#[allow(clippy::too_many_arguments)]
+fn carry_line(search: &mut Search, cur: &RestState, episode: &Episode, w: usize, target: [f64; 2], aim: [f64; 2], yaw: f64, lag: bool, tried: &mut u32) -> Line {
+    let t = episode.object;
+    let o = cur.objects[t];
+    let point = episode.waypoints[w - 1];
+    let scene = search.scene.clone();
+    let to = carry_pose(cur, t, aim, yaw);
+    if !line_is_clear(search, cur, &to) {
+        return Line::Blocked;
+    }
+    *tried += 1;
+    let Some(mut chain) = steer_line(search, cur, &to, MOST_PER_LINE, false).filter(|c| !c.is_empty()) else { return Line::Invalid };
+    let mut end = chain.last().expect("not empty").end.clone();
+    let tol = search.params.shortcut_tolerance;
+    let off = |p: Pose2| (p.x - target[0]).hypot(p.y - target[1]);
+    // A heavy object lags behind the grasp until it rests against the palm: one more line from
+    // where it came to rest carries it the rest of the way.
+    let lagging = off(end.objects[t]) > tol && off(end.objects[t]) < 0.5 * off(o);
+    let mut line_end = to;
+    if lag && lagging && chain.len() + 1 < MOST_PER_LINE {
+        let again = carry_pose(&end, t, aim, yaw);
+        if line_is_clear(search, &end, &again) {
+            if let Some(more) = steer_line(search, &end, &again, MOST_PER_LINE - chain.len(), false) {
+                if let Some(s) = more.last() {
+                    end = s.end.clone();
+                }
+                chain.extend(more);
+                line_end = again;
+            }
+        }
+    }
+    // A target's last waypoint is its goal's centre: anywhere in the goal will do, off its
+    // edge (where carrying the next object could nudge it out).
+    let lands = |end: &RestState| {
+        let p = end.objects[t];
+        let in_goal = w == episode.waypoints.len() && scene.objects[t].goal.is_some_and(|g| g.center() == point && g.contains_within(p.x, p.y, tol));
+        off(p) <= tol || in_goal || scene.is_goal(&end.objects)
+    };
+    // Only a line whose object falls short gets the robot's correcting line.
+    let mut landed = lands(&end);
+    if !landed {
+        if correct_line(search, &mut chain, &line_end, MOST_PER_LINE).is_none() {
+            return Line::Invalid;
+        }
+        end = chain.last().expect("a steered line").end.clone();
+        landed = lands(&end);
+    }
+    if knocks_out(search, cur, &end, t) {
+        return Line::Blocked;
+    }
+    if landed { Line::Landed(chain) } else { Line::Missed([end.objects[t].x, end.objects[t].y]) }
 }
 
 /// The robot yaw at which object `t`, held where it is in the grasp, faces the way to `point`:
@@ -769,6 +826,28 @@ mod tests {
         use super::*;
 
         /// Calls `f` with a fresh search (simple guidance, seed 1) of `scene` and its start state.
+        #[test]
+        fn a_carry_line_whose_sliding_object_glides_past_is_aimed_again_and_lands() {
+            // The paper's slippery box (0.01 kg, friction 0.05) glides on by 0.1-0.3 m after
+            // the robot stops: aimed at the waypoint, it overshoots it.
+            with_search("tests/fixtures/slide_one.xml", |search, start| {
+                let o = start.objects[0];
+                let waypoint = [o.x + 0.4, o.y];
+                let episode = Episode { object: 0, waypoints: vec![waypoint] };
+                let mut budget = Budget::new(search, 1_000_000, 0.0);
+                let (mut cur, mut new, mut tried) = (start.clone(), Vec::new(), 0);
+                grasp(search, &mut cur, &mut new, &episode, 0, 0, &mut budget, &mut tried).expect("a grasp behind the box");
+                let aimed = carry_pose(&cur, 0, waypoint, cur.robot.yaw);
+                let once = steer_line(search, &cur, &aimed, MOST_PER_LINE, false).expect("a valid line");
+                let glided = once.last().unwrap().end.objects[0];
+                assert!(glided.x > waypoint[0] + search.params.shortcut_tolerance, "the box glides past: {glided:?}");
+                let (line, reached) = carry_step(search, &cur, &episode, 0, false, &mut budget, &mut tried).expect("a line that lands");
+                assert_eq!(reached, 1);
+                let p = line.last().unwrap().end.objects[0];
+                assert!((p.x - waypoint[0]).hypot(p.y - waypoint[1]) <= search.params.shortcut_tolerance, "{p:?}");
+            });
+        }
+
         fn with_search(scene: &str, f: impl FnOnce(&mut Search, &RestState)) {
             use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
             use crate::physics::MujocoPropagator;

@@ -97,6 +97,21 @@ pub(crate) fn object_route(scene: &Scene, places: &[Pose2], t: usize, to: [f64; 
     Some(without_slight_bends(&world, from, out))
 }
 
+/// Whether object `t`, carried in a straight line from `from` to `to`, must run into a static
+/// obstacle: its centre passes nearer one than the object's inscribed radius (its smallest
+/// half-extent), so some part of it would overlap the obstacle whatever its yaw. A carry along
+/// such a line cannot land; the caller skips it without spending a step.
+pub(crate) fn straight_hits_obstacle(scene: &Scene, t: usize, from: [f64; 2], to: [f64; 2]) -> bool {
+    let h = scene.objects[t].properties.half_extents;
+    let inscribed = h[0].min(h[1]);
+    let n = (((to[0] - from[0]).hypot(to[1] - from[1])) * CHECKS_PER_M).ceil().max(1.0) as usize;
+    (0..=n).any(|i| {
+        let f = i as f64 / n as f64;
+        let p = [from[0] + f * (to[0] - from[0]), from[1] + f * (to[1] - from[1])];
+        scene.shapes.obstacles.iter().any(|o| distance(o, p) < inscribed)
+    })
+}
+
 /// A turn of less than this at a corner is a slight bend (rad).
 const SLIGHT_BEND: f64 = 0.5;
 
@@ -287,6 +302,18 @@ mod tests {
             let slalom = scene("scenes/slalom.xml");
             let wall = slalom.obstacles[0].pose;
             assert_eq!(object_route(&slalom, &slalom.start_objects, 0, [wall.x, wall.y]), None);
+        }
+
+        #[test]
+        fn a_straight_way_into_a_wall_is_told_from_one_beside_it() {
+            let slalom = scene("scenes/slalom.xml");
+            let from = [slalom.start_objects[0].x, slalom.start_objects[0].y];
+            assert!(straight_hits_obstacle(&slalom, 0, from, slalom.objects[0].goal.unwrap().center()));
+            // Short of the first wall, and on the open table, nothing is in the way.
+            let wall = slalom.obstacles[0].pose;
+            assert!(!straight_hits_obstacle(&slalom, 0, from, [wall.x - 0.3, from[1]]));
+            let open = scene("scenes/push_one.xml");
+            assert!(!straight_hits_obstacle(&open, 0, [open.start_objects[0].x, open.start_objects[0].y], open.objects[0].goal.unwrap().center()));
         }
 
         #[test]
