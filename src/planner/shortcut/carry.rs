@@ -581,10 +581,10 @@ fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: 
     let t = episode.object;
     let o = cur.objects[t];
     let tol = search.params.shortcut_tolerance;
-    // Whether a line has let the object go as far as its aim or further and miss it (glide on
-    // past it, or drift aside), rather than fall short: from then on a line that misses is
-    // aimed again, and an invalid one (a gliding object that ran into a wall, or off the
-    // table) is tried half as far. Short misses (a heavy object, a blocked one) are not.
+    // A line that takes the object as far as its aim or further and misses (it glides on past,
+    // or drifts aside), rather than falling short, is aimed again; once one has, an invalid
+    // line (a gliding object run into a wall, or off the table) is tried half as far. Short
+    // misses (a heavy object lagging, a blocked one) are never aimed again.
     let mut glides = false;
     for shift in SHIFTS {
         for w in furthest_first(reached + 1, episode.waypoints.len()) {
@@ -604,11 +604,12 @@ fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: 
                     match carry_line(search, cur, episode, w, target, aim, yaw, lag, tried) {
                         Line::Landed(chain) => return Some((chain, w)),
                         Line::Missed(p) => {
-                            glides |= along(p) > along(aim) - tol;
+                            let far_enough = along(p) > along(aim) - tol;
+                            glides |= far_enough;
                             // A miss no nearer the waypoint than the object started (it glides
                             // further than the whole line) is not one to aim out of.
                             let nearer = (p[0] - target[0]).hypot(p[1] - target[1]) < (o.x - target[0]).hypot(o.y - target[1]) - tol;
-                            if !glides || !nearer || attempt == RE_AIMS {
+                            if !far_enough || !nearer || attempt == RE_AIMS {
                                 break;
                             }
                             aim = [aim[0] + target[0] - p[0], aim[1] + target[1] - p[1]];
