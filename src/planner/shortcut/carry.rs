@@ -574,9 +574,9 @@ fn follow(search: &mut Search, from: &RestState, route: &[Pose2]) -> Option<Vec<
 /// object gets within `shortcut_tolerance` of (or that puts every target in its goal), at the
 /// robot's yaw or turned towards the waypoint; failing that, to the waypoints shifted across
 /// the direction of travel (`SHIFTS`). With `lag`, a line that leaves the object more than
-/// half the way there but short gets one more. Once a line has let the object glide past its
-/// aim or drift aside, a line that misses is aimed again, off by its miss, at most `RE_AIMS`
-/// times. Returns the line and the waypoint's number.
+/// half the way there but short gets one more. A line that lets the object glide past its aim
+/// or drift aside is aimed again, off by its miss, at most `RE_AIMS` times. Returns the line
+/// and the waypoint's number.
 fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: usize, lag: bool, budget: &mut Budget, tried: &mut u32) -> Option<(Vec<EdgeStep>, usize)> {
     let t = episode.object;
     let o = cur.objects[t];
@@ -593,9 +593,7 @@ fn carry_step(search: &mut Search, cur: &RestState, episode: &Episode, reached: 
             let target = [point[0] - shift * heading.sin(), point[1] + shift * heading.cos()];
             let along = |p: [f64; 2]| (p[0] - o.x) * heading.cos() + (p[1] - o.y) * heading.sin();
             for yaw in [cur.robot.yaw, facing(cur, t, point)] {
-                // A sliding object glides on past where the robot lets it go, and a turning one
-                // drifts aside: aimed again, off by the miss (the physics measures the glide;
-                // nothing models it).
+                // The physics measures the glide or the drift; nothing models it.
                 let mut aim = target;
                 for attempt in 0..=RE_AIMS {
                     if budget.exhausted(search) {
