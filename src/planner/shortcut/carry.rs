@@ -824,7 +824,6 @@ mod tests {
     mod scenes {
         use super::*;
 
-        /// Calls `f` with a fresh search (simple guidance, seed 1) of `scene` and its start state.
         #[test]
         fn a_carry_line_whose_sliding_object_glides_past_is_aimed_again_and_lands() {
             // The paper's slippery box (0.01 kg, friction 0.05) glides on by 0.1-0.3 m after
@@ -847,6 +846,7 @@ mod tests {
             });
         }
 
+        /// Calls `f` with a fresh search (simple guidance, seed 1) of `scene` and its start state.
         fn with_search(scene: &str, f: impl FnOnce(&mut Search, &RestState)) {
             use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
             use crate::physics::MujocoPropagator;

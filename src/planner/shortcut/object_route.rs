@@ -65,12 +65,18 @@ impl World<'_> {
     }
 
     fn line_allowed_with(&self, a: [f64; 2], b: [f64; 2], carry: f64) -> bool {
-        let n = (((b[0] - a[0]).hypot(b[1] - a[1])) * CHECKS_PER_M).ceil().max(1.0) as usize;
-        (0..=n).all(|i| {
-            let f = i as f64 / n as f64;
-            self.allows_with([a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])], carry)
-        })
+        points_on(a, b).all(|p| self.allows_with(p, carry))
     }
+}
+
+/// The points of the line from `a` to `b` that are checked, both ends included
+/// (`CHECKS_PER_M` a metre).
+fn points_on(a: [f64; 2], b: [f64; 2]) -> impl Iterator<Item = [f64; 2]> {
+    let n = (((b[0] - a[0]).hypot(b[1] - a[1])) * CHECKS_PER_M).ceil().max(1.0) as usize;
+    (0..=n).map(move |i| {
+        let f = i as f64 / n as f64;
+        [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]
+    })
 }
 
 /// A way for object `t` from where `places` has it to `to`, keeping the carry's clearance from
@@ -104,12 +110,7 @@ pub(crate) fn object_route(scene: &Scene, places: &[Pose2], t: usize, to: [f64; 
 pub(crate) fn straight_hits_obstacle(scene: &Scene, t: usize, from: [f64; 2], to: [f64; 2]) -> bool {
     let h = scene.objects[t].properties.half_extents;
     let inscribed = h[0].min(h[1]);
-    let n = (((to[0] - from[0]).hypot(to[1] - from[1])) * CHECKS_PER_M).ceil().max(1.0) as usize;
-    (0..=n).any(|i| {
-        let f = i as f64 / n as f64;
-        let p = [from[0] + f * (to[0] - from[0]), from[1] + f * (to[1] - from[1])];
-        scene.shapes.obstacles.iter().any(|o| distance(o, p) < inscribed)
-    })
+    points_on(from, to).any(|p| scene.shapes.obstacles.iter().any(|o| distance(o, p) < inscribed))
 }
 
 /// A turn of less than this at a corner is a slight bend (rad).
