@@ -39,7 +39,10 @@ pub(crate) struct Ends {
 
 /// A route from `start` to `goal` through the arrangement of `at`: the poses to steer through
 /// (the last is `goal`), as few straight lines as string pulling leaves; `None` when the search
-/// finds none within its limits.
+/// finds none within its limits. From each pose the pulling takes the furthest line that keeps
+/// `MARGIN`; where none beyond the next grid cell does (a gap or a corridor that the robot fits
+/// with less than the margin), the furthest free line, one action where grid hops took one
+/// every 5 cm.
 pub(crate) fn route(search: &mut Search, at: &RestState, start: &Pose2, goal: &Pose2, ends: Ends) -> Option<Vec<Pose2>> {
     if line_is_free(search, at, start, goal, combine(ends.first, ends.last)) {
         return Some(vec![*goal]);
@@ -68,7 +71,10 @@ pub(crate) fn route(search: &mut Search, at: &RestState, start: &Pose2, goal: &P
             j -= 1;
         }
         if j == i + 1 {
-            if !line_is_free(search, at, &path[i], &path[j], touch(i, j)) {
+            // No longer line keeps the margin (a narrow place): the furthest free line,
+            // which passes the narrow place no closer than grid hops through it would.
+            j = (i + 2..n).rev().find(|&k| line_is_free(search, at, &path[i], &path[k], touch(i, k))).unwrap_or(i + 1);
+            if j == i + 1 && !line_is_free(search, at, &path[i], &path[j], touch(i, j)) {
                 return None;
             }
         }
@@ -234,6 +240,32 @@ mod tests {
         use crate::physics::MujocoPropagator;
         use crate::planner::{Guidance, PlannerParams};
         use std::sync::atomic::AtomicBool;
+
+        #[test]
+        fn a_route_through_a_corridor_too_narrow_for_the_margin_takes_it_in_one_line() {
+            // The corridor (tests/fixtures/corridor.xml) is 3 cm wider than the gripper, so no
+            // line through it keeps the margin; pulled by margins alone, the route hopped
+            // through it from grid cell to grid cell, an action every 5 cm.
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+            let loaded = crate::open_scene(&root.join("tests/fixtures/corridor.xml"), &Default::default()).unwrap();
+            let mut sim = MujocoPropagator::new(&loaded, Default::default());
+            let (mut generator, mut policy) = (SimpleGenerator::new(loaded.scene.robot.push_face), SimplePolicy);
+            let params = PlannerParams::default();
+            let stop = AtomicBool::new(false);
+            let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
+            let mut search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
+            let at = search.tree.nodes[0].state.clone();
+            let (start, goal) = (at.robot, Pose2::new(1.3, -0.3, 0.0));
+            assert!(!line_is_free(&mut search, &at, &start, &goal, Touch::Nothing), "the test needs the walls in the way");
+            let route = route(&mut search, &at, &start, &goal, Ends { first: Touch::Nothing, last: Touch::Nothing }).expect("a way through the corridor");
+            assert!(route.len() <= 4, "a few lines: {route:?}");
+            let mut a = start;
+            for (k, b) in route.iter().enumerate() {
+                assert!(line_is_free(&mut search, &at, &a, b, Touch::Nothing), "line {k} of {route:?}");
+                a = *b;
+            }
+            assert_eq!(*route.last().unwrap(), goal);
+        }
 
         #[test]
         fn a_route_round_a_wall_is_free_everywhere_and_costs_no_physics_steps() {
