@@ -232,7 +232,7 @@ mod tests {
         assert_eq!(combine(Touch::Nothing, Touch::Nothing), Touch::Nothing);
     }
 
-    /// The tests that search a shipped scene, loaded through MuJoCo.
+    /// The tests that search a shipped scene or a fixture, loaded through MuJoCo.
     #[cfg(feature = "mujoco")]
     mod scenes {
         use super::*;
@@ -241,58 +241,58 @@ mod tests {
         use crate::planner::{Guidance, PlannerParams};
         use std::sync::atomic::AtomicBool;
 
+        /// Runs `f` on a search of the scene at `path` (from the repository's root), at its start.
+        fn with_scene(path: &str, f: impl FnOnce(&mut Search, &RestState)) {
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+            let loaded = crate::open_scene(&root.join(path), &Default::default()).unwrap();
+            let mut sim = MujocoPropagator::new(&loaded, Default::default());
+            let (mut generator, mut policy) = (SimpleGenerator::new(loaded.scene.robot.push_face), SimplePolicy);
+            let params = PlannerParams::default();
+            let stop = AtomicBool::new(false);
+            let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
+            let mut search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
+            let at = search.tree.nodes[0].state.clone();
+            f(&mut search, &at);
+        }
+
         #[test]
         fn a_route_through_a_corridor_too_narrow_for_the_margin_takes_it_in_one_line() {
             // The corridor (tests/fixtures/corridor.xml) is 3 cm wider than the gripper, so no
             // line through it keeps the margin; pulled by margins alone, the route hopped
             // through it from grid cell to grid cell, an action every 5 cm.
-            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-            let loaded = crate::open_scene(&root.join("tests/fixtures/corridor.xml"), &Default::default()).unwrap();
-            let mut sim = MujocoPropagator::new(&loaded, Default::default());
-            let (mut generator, mut policy) = (SimpleGenerator::new(loaded.scene.robot.push_face), SimplePolicy);
-            let params = PlannerParams::default();
-            let stop = AtomicBool::new(false);
-            let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
-            let mut search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
-            let at = search.tree.nodes[0].state.clone();
-            let (start, goal) = (at.robot, Pose2::new(1.3, -0.3, 0.0));
-            assert!(!line_is_free(&mut search, &at, &start, &goal, Touch::Nothing), "the test needs the walls in the way");
-            let route = route(&mut search, &at, &start, &goal, Ends { first: Touch::Nothing, last: Touch::Nothing }).expect("a way through the corridor");
-            assert!(route.len() <= 4, "a few lines: {route:?}");
-            let mut a = start;
-            for (k, b) in route.iter().enumerate() {
-                assert!(line_is_free(&mut search, &at, &a, b, Touch::Nothing), "line {k} of {route:?}");
-                a = *b;
-            }
-            assert_eq!(*route.last().unwrap(), goal);
+            with_scene("tests/fixtures/corridor.xml", |search, at| {
+                let (start, goal) = (at.robot, Pose2::new(1.3, -0.3, 0.0));
+                assert!(!line_is_free(search, at, &start, &goal, Touch::Nothing), "the test needs the walls in the way");
+                let route = route(search, at, &start, &goal, Ends { first: Touch::Nothing, last: Touch::Nothing }).expect("a way through the corridor");
+                assert!(route.len() <= 4, "a few lines: {route:?}");
+                let mut a = start;
+                for (k, b) in route.iter().enumerate() {
+                    assert!(line_is_free(search, at, &a, b, Touch::Nothing), "line {k} of {route:?}");
+                    a = *b;
+                }
+                assert_eq!(*route.last().unwrap(), goal);
+            });
         }
 
         #[test]
         fn a_route_round_a_wall_is_free_everywhere_and_costs_no_physics_steps() {
-            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-            let loaded = crate::open_scene(&root.join("scenes/slalom.xml"), &Default::default()).unwrap();
-            let mut sim = MujocoPropagator::new(&loaded, Default::default());
-            let (mut generator, mut policy) = (SimpleGenerator::new(loaded.scene.robot.push_face), SimplePolicy);
-            let params = PlannerParams::default();
-            let stop = AtomicBool::new(false);
-            let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
-            let mut search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
-            let at = search.tree.nodes[0].state.clone();
-            // From the start, left of slalom's first wall, to a pose right of it.
-            let (start, goal) = (at.robot, Pose2::new(1.0, 0.0, 0.0));
-            assert!(!line_is_free(&mut search, &at, &start, &goal, Touch::Only(0)), "the test needs a wall in the way");
-            let steps = search.sim.counters().mj_steps;
-            let route = route(&mut search, &at, &start, &goal, Ends { first: Touch::Only(0), last: Touch::Nothing }).expect("a way round the wall");
-            assert_eq!(search.sim.counters().mj_steps, steps, "a route is found by collision queries alone");
-            assert_eq!(*route.last().unwrap(), goal);
-            assert!(route.len() <= 5, "string pulling leaves a few lines: {route:?}");
-            let mut a = start;
-            for (k, b) in route.iter().enumerate() {
-                assert!(line_is_free(&mut search, &at, &a, b, if k == 0 { Touch::Only(0) } else { Touch::Nothing }), "line {k} of {route:?}");
-                // The lines that touch nothing keep a margin to either side.
-                assert!(k == 0 || line_keeps_margin(&mut search, &at, &a, b), "line {k} of {route:?}");
-                a = *b;
-            }
+            with_scene("scenes/slalom.xml", |search, at| {
+                // From the start, left of slalom's first wall, to a pose right of it.
+                let (start, goal) = (at.robot, Pose2::new(1.0, 0.0, 0.0));
+                assert!(!line_is_free(search, at, &start, &goal, Touch::Only(0)), "the test needs a wall in the way");
+                let steps = search.sim.counters().mj_steps;
+                let route = route(search, at, &start, &goal, Ends { first: Touch::Only(0), last: Touch::Nothing }).expect("a way round the wall");
+                assert_eq!(search.sim.counters().mj_steps, steps, "a route is found by collision queries alone");
+                assert_eq!(*route.last().unwrap(), goal);
+                assert!(route.len() <= 5, "string pulling leaves a few lines: {route:?}");
+                let mut a = start;
+                for (k, b) in route.iter().enumerate() {
+                    assert!(line_is_free(search, at, &a, b, if k == 0 { Touch::Only(0) } else { Touch::Nothing }), "line {k} of {route:?}");
+                    // The lines that touch nothing keep a margin to either side.
+                    assert!(k == 0 || line_keeps_margin(search, at, &a, b), "line {k} of {route:?}");
+                    a = *b;
+                }
+            });
         }
     }
 }
