@@ -25,6 +25,7 @@ const EDGE_MARGIN: f64 = 0.03;
 /// What the robot keeps from everything on the lines that string pulling draws between grid
 /// positions, where it touches nothing (m): a velocity-driven robot steered along a line
 /// strays from it by a centimetre or two, and a line that grazes a wall's end then hits it.
+/// Through a gap the robot fits with less to spare, the line keeps what there is ([`route`]).
 const MARGIN: f64 = 0.02;
 /// The most grid positions the search expands before it gives up.
 const MOST_EXPANSIONS: usize = 4000;
@@ -71,8 +72,8 @@ pub(crate) fn route(search: &mut Search, at: &RestState, start: &Pose2, goal: &P
             j -= 1;
         }
         if j == i + 1 {
-            // No longer line keeps the margin (a narrow place): the furthest free line,
-            // which passes the narrow place no closer than grid hops through it would.
+            // No longer line keeps the margin (a narrow place): the furthest free line
+            // (grid hops through it would keep no margin either, an action every 5 cm).
             j = (i + 2..n).rev().find(|&k| line_is_free(search, at, &path[i], &path[k], touch(i, k))).unwrap_or(i + 1);
             if j == i + 1 && !line_is_free(search, at, &path[i], &path[j], touch(i, j)) {
                 return None;
@@ -256,7 +257,7 @@ mod tests {
         }
 
         #[test]
-        fn a_route_through_a_corridor_too_narrow_for_the_margin_takes_it_in_one_line() {
+        fn a_route_through_a_corridor_too_narrow_for_the_margin_takes_a_few_lines() {
             // The corridor (tests/fixtures/corridor.xml) is 3 cm wider than the gripper, so no
             // line through it keeps the margin; pulled by margins alone, the route hopped
             // through it from grid cell to grid cell, an action every 5 cm.
