@@ -74,10 +74,7 @@ pub(crate) fn route(search: &mut Search, at: &RestState, start: &Pose2, goal: &P
         if j == i + 1 {
             // No longer line keeps the margin (a narrow place): the furthest free line
             // (grid hops through it would keep no margin either, an action every 5 cm).
-            j = (i + 2..n).rev().find(|&k| line_is_free(search, at, &path[i], &path[k], touch(i, k))).unwrap_or(i + 1);
-            if j == i + 1 && !line_is_free(search, at, &path[i], &path[j], touch(i, j)) {
-                return None;
-            }
+            j = (i + 1..n).rev().find(|&k| line_is_free(search, at, &path[i], &path[k], touch(i, k)))?;
         }
         out.push(path[j]);
         i = j;
