@@ -317,6 +317,14 @@ fn nudge_shortcut_shortens_a_written_plan_and_its_result_replays() {
     let s = run(&short);
     assert_eq!(s.status.code(), Some(0), "{}", String::from_utf8_lossy(&s.stderr));
     let (before, after) = (read_json(&raw), read_json(&short));
+    // Unshortened, the plan is the first solution: its object moves are its `transfer` actions
+    // (whatever the planner drew them as) and at most its random ones.
+    let moves = &before["stats"]["first_solution_object_moves"];
+    let count = |kind: &str| before["actions"].as_array().unwrap().iter().filter(|a| a["kind"] == kind).count() as u64;
+    let of = |key: &str| moves[key].as_u64().unwrap_or_else(|| panic!("{key} in {moves}"));
+    assert_eq!(of("transfers") + of("transits"), count("transfer"), "{moves}");
+    assert!(of("random") <= count("random"), "{moves}");
+    assert!(after["stats"]["first_solution_object_moves"].is_null(), "a plan file does not say what its actions were drawn as");
     let n = |p: &serde_json::Value| p["actions"].as_array().unwrap().len();
     assert!(n(&after) < n(&before), "{} -> {} actions", n(&before), n(&after));
     assert_eq!(after["stats"]["plan_actions_before_shortcut"].as_u64(), Some(n(&before) as u64));

@@ -321,6 +321,12 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
                 search,
                 if s.shortcut.wall_cap_hit { "; the shortcut_time_s safety cap ended shortcutting, so this plan depends on the machine" } else { "" },
             );
+            if let Some(m) = s.first_solution_object_moves {
+                eprintln!(
+                    "first solution's object moves: {} by the policy's transfers, {} by transits that pushed on their way, {} by random controls",
+                    m.transfers, m.transits, m.random
+                );
+            }
         }
         eprintln!("wrote {}", args.out.display());
     }

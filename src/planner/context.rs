@@ -326,7 +326,7 @@ impl<'a> Explorer<'a> {
     pub fn step(&mut self, state: &RestState, command: Command, intended: ActionKind) -> Option<EdgeStep> {
         let (action, settle_steps, end) = self.propagate(state, command)?;
         let kind = Search::kind_of(intended, state, &end);
-        Some(EdgeStep { action, kind, settle_steps, end })
+        Some(EdgeStep { action, kind, intended, settle_steps, end })
     }
 
     /// A uniformly random control in U.

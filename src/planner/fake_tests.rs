@@ -143,3 +143,27 @@ fn the_planner_solves_a_toy_world_through_the_propagator_trait_alone() {
     assert!(scene.is_goal(&state.objects));
     assert_eq!(plan_toy(1).1, actions, "one seed, one plan");
 }
+
+#[test]
+fn a_plan_says_what_moved_the_box_on_its_way() {
+    let scene = toy_scene();
+    let mut sim = Bulldozer { scene: scene.clone(), counters: StepCounters::default() };
+    let mut generator = SimpleGenerator::new(scene.robot.push_face);
+    let mut policy = SimplePolicy;
+    let params = PlannerParams { iterations: 2000, time_limit_s: 0.0, shortcutters: "none".into(), ..Default::default() };
+    let stop = AtomicBool::new(false);
+    let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
+    let result = plan(Algorithm::SliceRrt, &scene, &mut sim, guidance, &params, 1, &stop, &mut Silent);
+    assert!(result.solved);
+    let moves = result.stats.first_solution_object_moves.expect("a searched plan counts its moves");
+    // Unshortened, the plan is the first solution: every action that moved the box is counted once.
+    let start = sim.start_state(&scene, &scene.start_qpos);
+    let mut before = start.objects.clone();
+    let mut moved = 0;
+    for s in &result.actions {
+        moved += usize::from(crate::plan::objects_moved(&before, &s.end.objects));
+        before = s.end.objects.clone();
+    }
+    assert!(moved > 0, "the box had to move to reach its goal");
+    assert_eq!(moves.transfers + moves.transits + moves.random, moved, "{moves:?}");
+}

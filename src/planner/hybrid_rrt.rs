@@ -95,7 +95,7 @@ fn run_black_box(search: &mut Explorer, start: &crate::physics::RestState, plan:
     for &(command, intended) in plan {
         let (action, settle_steps, end) = search.propagate(&state, command)?;
         let kind = Search::kind_of(intended, &state, &end);
-        edge.push(EdgeStep { action, kind, settle_steps, end: end.clone() });
+        edge.push(EdgeStep { action, kind, intended, settle_steps, end: end.clone() });
         state = end;
     }
     Some(edge)

@@ -47,6 +47,10 @@ pub struct Stats {
     /// The first solution as the search found it: actions and motion time (s).
     pub plan_actions_before_shortcut: usize,
     pub plan_duration_before_shortcut: f64,
+    /// The first solution's actions (unsolved: the path to the node nearest the goal) that
+    /// moved an object, by what they were drawn as; `None` when the path came from a plan
+    /// file, which records only what actions did.
+    pub first_solution_object_moves: Option<ObjectMoves>,
     /// The plan written: actions and motion time (s), after shortcutting and improvement.
     pub plan_actions: usize,
     pub plan_duration: f64,
@@ -89,6 +93,36 @@ pub struct Stats {
     pub parallel_runs: u64,
     #[serde(skip)]
     pub parallel_reruns: u64,
+}
+
+/// How many actions of a path moved an object (by more than [`crate::plan::MOVED_TOLERANCE`]),
+/// by what each was drawn as. In slice-rrt a transit towards a generated robot state often
+/// drives through an object on its way and pushes it: then `transits` counts it, while
+/// `transfers` counts only the policy's own pushes, the moves the guidance chose.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct ObjectMoves {
+    pub transfers: usize,
+    pub transits: usize,
+    pub random: usize,
+}
+
+impl ObjectMoves {
+    /// The moves along `path`, which starts at `start`.
+    pub fn of(start: &crate::physics::RestState, path: &[EdgeStep]) -> ObjectMoves {
+        let mut moves = ObjectMoves::default();
+        let mut before = &start.objects;
+        for step in path {
+            if crate::plan::objects_moved(before, &step.end.objects) {
+                match step.intended {
+                    crate::plan::ActionKind::Transfer => moves.transfers += 1,
+                    crate::plan::ActionKind::Transit => moves.transits += 1,
+                    crate::plan::ActionKind::Random => moves.random += 1,
+                }
+            }
+            before = &step.end.objects;
+        }
+        moves
+    }
 }
 
 /// A planner's answer: the actions to the goal, or to the node closest to it (approximate).
@@ -177,6 +211,7 @@ pub fn plan_parallel<'a>(
     search.stats.plan_actions_before_shortcut = actions.len();
     search.stats.plan_duration_before_shortcut = seconds(&actions);
     let start = search.tree.nodes[0].state.clone();
+    search.stats.first_solution_object_moves = Some(ObjectMoves::of(&start, &actions));
     if solved {
         let t = std::time::Instant::now();
         let budget = shortcut_budget(params, search.stats.first_solution_mj_steps.unwrap_or(0));
@@ -256,7 +291,8 @@ pub fn shortcut_existing<'a>(
         if !(deviation <= crate::plan::REPLAY_TOLERANCE) || end.qpos.len() != qpos.len() {
             return Err(ReplanError::Diverges { index, deviation });
         }
-        path.push(EdgeStep { action: *action, kind: *kind, settle_steps: p.settle_steps, end: end.clone() });
+        // A plan file records what each action did, not what it was drawn as.
+        path.push(EdgeStep { action: *action, kind: *kind, intended: *kind, settle_steps: p.settle_steps, end: end.clone() });
         state = end;
     }
     if !search.scene.is_goal(&state.objects) {
@@ -332,4 +368,28 @@ fn improve(algorithm: Algorithm, search: &mut Search, helpers: &mut [context::Ex
     search.stats.stop_reason = stop_reason;
     search.stats.improve_mj_steps = search.sim.counters().mj_steps - steps0;
     best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Pose2;
+    use crate::physics::{Action, RestState};
+    use crate::plan::ActionKind;
+
+    #[test]
+    fn object_moves_count_what_each_moving_action_was_drawn_as() {
+        let at = |x: f64| RestState { integration: vec![], qpos: vec![], robot: Pose2::default(), objects: vec![Pose2::new(x, 0.0, 0.0)] };
+        let step = |intended: ActionKind, x: f64| EdgeStep { action: Action { ctrl: [0.0; 3], push_steps: 1 }, kind: ActionKind::Transit, intended, settle_steps: 0, end: at(x) };
+        let path = [
+            step(ActionKind::Transit, 0.0),   // a clean transit: not a move
+            step(ActionKind::Transit, 0.1),   // a transit that pushed the object
+            step(ActionKind::Transfer, 0.3),  // the policy's push
+            step(ActionKind::Transfer, 0.3),  // a push that missed: not a move
+            step(ActionKind::Random, 0.25),   // a random control that moved it
+            step(ActionKind::Transit, 0.2505), // under the 1 mm tolerance: not a move
+        ];
+        assert_eq!(ObjectMoves::of(&at(0.0), &path), ObjectMoves { transfers: 1, transits: 1, random: 1 });
+        assert_eq!(ObjectMoves::of(&at(0.0), &[]), ObjectMoves::default());
+    }
 }

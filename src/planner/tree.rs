@@ -15,7 +15,12 @@ use crate::plan::ActionKind;
 #[derive(Clone, Debug)]
 pub struct EdgeStep {
     pub action: Action,
+    /// What the action did: a transfer when it moved an object, whatever it was drawn as.
     pub kind: ActionKind,
+    /// What the action was drawn as: a STEER transit, the policy's transfer, or a random
+    /// control. A transit that pushed an object on its way is a transfer by `kind` and a
+    /// transit here; plan files record `kind` only.
+    pub intended: ActionKind,
     pub settle_steps: u32,
     pub end: RestState,
 }
@@ -272,7 +277,7 @@ mod tests {
         RestState { integration: vec![], qpos: vec![], robot, objects }
     }
     fn step(end: RestState) -> Vec<EdgeStep> {
-        vec![EdgeStep { action: Action { ctrl: [0.0; 3], push_steps: 1 }, kind: ActionKind::Transit, settle_steps: 0, end }]
+        vec![EdgeStep { action: Action { ctrl: [0.0; 3], push_steps: 1 }, kind: ActionKind::Transit, intended: ActionKind::Transit, settle_steps: 0, end }]
     }
 
     #[test]

@@ -755,7 +755,7 @@ mod tests {
     }
 
     fn edge(end: RestState) -> EdgeStep {
-        EdgeStep { action: Action { ctrl: [0.0; 3], push_steps: 1 }, kind: ActionKind::Transit, settle_steps: 0, end }
+        EdgeStep { action: Action { ctrl: [0.0; 3], push_steps: 1 }, kind: ActionKind::Transit, intended: ActionKind::Transit, settle_steps: 0, end }
     }
 
     #[test]

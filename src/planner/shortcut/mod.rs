@@ -356,7 +356,7 @@ mod tests {
 
     fn edge(push: u32, settle: u32) -> EdgeStep {
         let end = RestState { integration: vec![], qpos: vec![], robot: Default::default(), objects: vec![] };
-        EdgeStep { action: Action { ctrl: [0.0; 3], push_steps: push }, kind: ActionKind::Transit, settle_steps: settle, end }
+        EdgeStep { action: Action { ctrl: [0.0; 3], push_steps: push }, kind: ActionKind::Transit, intended: ActionKind::Transit, settle_steps: settle, end }
     }
 
     #[test]
