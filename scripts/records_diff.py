@@ -24,7 +24,8 @@ SEARCH_FIELDS = [
     "nodes", "slices", "plan_actions_before_shortcut", "plan_duration_before_shortcut",
 ]
 # Present only in records written after they were introduced: compared when both have them.
-NEWER_FIELDS = ["first_solution_mj_steps", "first_solution_propagations"]
+NEWER_FIELDS = ["first_solution_mj_steps", "first_solution_propagations", "first_solution_transfer_moves",
+                "first_solution_transit_moves", "first_solution_random_moves"]
 # What nudge reads a missing field as (its serde default).
 DEFAULTS = {"physics": ""}
 

@@ -179,6 +179,16 @@ fn reference() -> &'static Reference {
         // The comparisons mean something only when the trials differ.
         let solved = records.iter().filter(|r| r["solved"] == true).count();
         assert!(solved > 0 && solved < records.len(), "want solved and unsolved trials, got {solved} of {} solved", records.len());
+        // A solved trial says what moved the objects on its first solution's way; an unsolved one has no first solution.
+        for r in &records {
+            let moves: Vec<&Value> = ["transfer", "transit", "random"].iter().map(|k| &r[format!("first_solution_{k}_moves")]).collect();
+            if r["solved"] == true {
+                let total: u64 = moves.iter().map(|m| m.as_u64().unwrap_or_else(|| panic!("{r}"))).sum();
+                assert!(total > 0 && total <= r["plan_actions_before_shortcut"].as_u64().unwrap(), "{r}");
+            } else {
+                assert!(moves.iter().all(|m| m.is_null()), "{r}");
+            }
+        }
         let summary = report(&[&file], &dir.join("report"));
         Reference { _dir: dir, file, raw, records, summary }
     })

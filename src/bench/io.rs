@@ -77,7 +77,7 @@ impl RecordFormat {
 }
 
 /// The [`TrialRecord`] field names in declaration order: the CSV header.
-pub const CSV_FIELDS: [&str; 30] = [
+pub const CSV_FIELDS: [&str; 33] = [
     "scene",
     "configuration",
     "algorithm",
@@ -108,10 +108,22 @@ pub const CSV_FIELDS: [&str; 30] = [
     "exit_reason",
     "physics",
     "shortcut_wall_cap_hit",
+    "first_solution_transfer_moves",
+    "first_solution_transit_moves",
+    "first_solution_random_moves",
 ];
 
 /// Columns a CSV file may lack (written before they existed); they read as empty.
-const OPTIONAL_CSV_FIELDS: [&str; 5] = ["step_cap", "first_solution_mj_steps", "first_solution_propagations", "physics", "shortcut_wall_cap_hit"];
+const OPTIONAL_CSV_FIELDS: [&str; 8] = [
+    "step_cap",
+    "first_solution_mj_steps",
+    "first_solution_propagations",
+    "physics",
+    "shortcut_wall_cap_hit",
+    "first_solution_transfer_moves",
+    "first_solution_transit_moves",
+    "first_solution_random_moves",
+];
 
 /// The float fields of a record, by name.
 fn float_fields(r: &TrialRecord) -> [(&'static str, f64); 8] {
@@ -483,6 +495,9 @@ pub(crate) mod tests {
             exit_reason: ExitReason::Solved,
             physics: String::new(),
             shortcut_wall_cap_hit: true,
+            first_solution_transfer_moves: Some(3),
+            first_solution_transit_moves: Some(11),
+            first_solution_random_moves: Some(1),
         }
     }
 
@@ -493,6 +508,9 @@ pub(crate) mod tests {
             first_solution_time_s: None,
             first_solution_mj_steps: None,
             first_solution_propagations: None,
+            first_solution_transfer_moves: None,
+            first_solution_transit_moves: None,
+            first_solution_random_moves: None,
             iterations: 10_000,
             exit_reason: ExitReason::Iterations,
             ..sample(scene, configuration, trial)
@@ -541,7 +559,7 @@ pub(crate) mod tests {
         let text = to_csv(&records);
         let row = text.lines().nth(2).unwrap();
         assert!(row.contains(",false,,,,,10000,"), "None not empty: {row}");
-        assert!(row.ends_with(",iterations,,true"), "{row}");
+        assert!(row.ends_with(",iterations,,true,,,"), "{row}");
         let back: Vec<TrialRecord> = parse_csv(&text, Path::new("x.csv")).unwrap().into_iter().map(|(_, r)| r).collect();
         assert_eq!(back, records);
         // CRLF line ends read the same.
@@ -552,7 +570,16 @@ pub(crate) mod tests {
 
     #[test]
     fn records_from_before_the_optional_fields_read_as_absent() {
-        let r = TrialRecord { step_cap: 0, first_solution_mj_steps: None, first_solution_propagations: None, shortcut_wall_cap_hit: false, ..sample("s", "rrt", 4) };
+        let r = TrialRecord {
+            step_cap: 0,
+            first_solution_mj_steps: None,
+            first_solution_propagations: None,
+            shortcut_wall_cap_hit: false,
+            first_solution_transfer_moves: None,
+            first_solution_transit_moves: None,
+            first_solution_random_moves: None,
+            ..sample("s", "rrt", 4)
+        };
         let kept: Vec<usize> = (0..CSV_FIELDS.len()).filter(|&i| !OPTIONAL_CSV_FIELDS.contains(&CSV_FIELDS[i])).collect();
         let old_csv = columns(&to_csv(std::slice::from_ref(&r)), &kept);
         assert!(!old_csv.contains("physics,") && !old_csv.contains("mj_steps,first"), "{old_csv}");
@@ -576,7 +603,7 @@ pub(crate) mod tests {
     #[test]
     fn csv_errors_name_file_and_line() {
         let good = to_csv(&[sample("s", "rrt", 0), sample("s", "rrt", 1)]);
-        let bad = good.replace(",solved,,true\n", ",exploded,,true\n");
+        let bad = good.replace(",solved,,true,", ",exploded,,true,");
         let e = parse_csv(&bad, Path::new("runs.csv")).unwrap_err();
         assert!(matches!(e, RecordIoError::Parse { line: 2, .. }), "{e}");
         assert!(e.to_string().starts_with("runs.csv:2: exit_reason = 'exploded'"), "{e}");
@@ -588,7 +615,7 @@ pub(crate) mod tests {
 
         let short = format!("{}\n\n{}\n", good.lines().next().unwrap(), "a,b,c");
         let e = parse_csv(&short, Path::new("runs.csv")).unwrap_err();
-        assert!(e.to_string().starts_with("runs.csv:3: 3 fields, the header has 30"), "{e}");
+        assert!(e.to_string().starts_with("runs.csv:3: 3 fields, the header has 33"), "{e}");
 
         let e = parse_csv(&good.replacen("nodes", "knots", 1), Path::new("runs.csv")).unwrap_err();
         assert!(e.to_string().contains("runs.csv:1: unknown column 'knots'"), "{e}");

@@ -81,4 +81,14 @@ pub struct TrialRecord {
     /// field existed).
     #[serde(default)]
     pub shortcut_wall_cap_hit: bool,
+    /// The first solution's object-moving actions by what they were drawn as (the plan's
+    /// `stats.first_solution_object_moves`): the policy's transfers, transits that pushed on
+    /// their way, random controls. `None` when unsolved (and in records written before the
+    /// fields existed).
+    #[serde(default)]
+    pub first_solution_transfer_moves: Option<u64>,
+    #[serde(default)]
+    pub first_solution_transit_moves: Option<u64>,
+    #[serde(default)]
+    pub first_solution_random_moves: Option<u64>,
 }

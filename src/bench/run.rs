@@ -135,6 +135,7 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
     let mut sim = open_engine(plan.engine, loaded, &plan.overrides, plan.settings).map_err(|e| e.to_string())?;
     let r = planner::plan(algorithm, &loaded.scene, sim.as_mut(), guidance, params, seed, stop, &mut Silent);
     let s = &r.stats;
+    let moves = s.first_solution_object_moves.filter(|_| r.solved);
     Ok(TrialRecord {
         scene: scene_name.clone(),
         configuration: label,
@@ -168,6 +169,9 @@ fn run_trial(plan: &BenchPlan, job: &Job, stop: &AtomicBool) -> Result<TrialReco
         exit_reason: s.stop_reason,
         physics: plan.physics.clone(),
         shortcut_wall_cap_hit: s.shortcut.wall_cap_hit,
+        first_solution_transfer_moves: moves.map(|m| m.transfers as u64),
+        first_solution_transit_moves: moves.map(|m| m.transits as u64),
+        first_solution_random_moves: moves.map(|m| m.random as u64),
     })
 }
 
