@@ -3,8 +3,9 @@
 //! `--resume` and `--shard` + `merge` give the same records and summary as one run, a Slurm
 //! array task takes its shard from the array variables unless `--shard` is given, Ctrl-C
 //! keeps the finished trials and `--resume` re-runs the interrupted ones, the OMPL log parses,
-//! the study's scripts (`records_diff.py`, `study_step_cap.py`) read real records, and bad
-//! input exits 2 with one line naming what is wrong.
+//! the study's scripts (`records_diff.py`, `study_step_cap.py`) read real records,
+//! `bench_moves.py` tabulates what moved the objects, and bad input exits 2 with one line
+//! naming what is wrong.
 //!
 //! Records are compared without their wall-clock fields (`*_s` except the `time_cap_s`
 //! setting, and `physics_share`), as sets sorted by (scene, configuration, trial). One
@@ -496,6 +497,26 @@ fn plan_quality_compares_two_record_files_cell_by_cell() {
     std::fs::write(t.join("bad.jsonl"), "not json\n").unwrap();
     assert_eq!(script("plan_quality.py", &[&t.join("bad.jsonl").display().to_string(), &after]).code, 2);
     assert_eq!(script("plan_quality.py", &[&after]).code, 2);
+}
+
+#[test]
+fn bench_moves_tabulates_what_moved_the_objects_on_the_way() {
+    let t = TempDir::new("moves");
+    let out_file = t.join("moves.jsonl");
+    let out = script("bench_moves.py", &["--scenes", "scenes/push_one.xml", "--guidances", "simple", "--seeds", "2", "--out", &out_file.display().to_string()]);
+    assert_eq!(out.code, 0, "{out:?}");
+    let rows = lines(&out_file);
+    assert_eq!(rows.len(), 2, "one record a seed: {rows:?}");
+    // The table's counts are the solved plans' sums.
+    let solved: Vec<&Value> = rows.iter().filter(|r| r["solved"] == true).collect();
+    assert!(!solved.is_empty(), "{rows:?}");
+    let sum = |k: &str| solved.iter().map(|r| r["moves"][k].as_u64().unwrap_or_else(|| panic!("{r}"))).sum::<u64>();
+    let cells = format!("| {}/2 | {} | {} | {} |", solved.len(), sum("transfers"), sum("transits"), sum("random"));
+    assert!(out.stdout.lines().any(|l| l.starts_with("| `push_one` | simple |") && l.contains(&cells)), "{cells} in {out:?}");
+    // Bad input: exit 2, naming what is wrong.
+    let missing = script("bench_moves.py", &["--scenes", "scenes/no_such_scene.xml"]);
+    assert_eq!(missing.code, 2, "{missing:?}");
+    assert!(missing.stderr.contains("scenes/no_such_scene.xml"), "{missing:?}");
 }
 
 #[test]
