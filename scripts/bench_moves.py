@@ -30,8 +30,9 @@ def plan(scene, guidance, seed, params, tmp):
     for p in params:
         cmd += ["--param", p]
     r = subprocess.run(cmd, capture_output=True, text=True)
-    if r.returncode == 2:
-        fail(f"nudge refused {scene}: {r.stderr.strip()}")
+    # 0 solved, 1 unsolved (the plan is written either way); anything else is no plan.
+    if r.returncode not in (0, 1):
+        fail(f"nudge plan {scene} exited {r.returncode}: {r.stderr.strip()}")
     with open(out) as f:
         plan = json.load(f)
     s = plan["stats"]

@@ -4,7 +4,7 @@
 //! it solves, its plan re-propagates to the same rest states, and the same seed gives the same
 //! plan.
 
-use super::{plan, Algorithm, Guidance, PlannerParams, Silent};
+use super::{plan, Algorithm, Guidance, PlanResult, PlannerParams, Silent};
 use crate::geometry::Pose2;
 use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
 use crate::physics::{Action, InvalidAction, Propagation, Propagator, RestState, StepCounters};
@@ -115,15 +115,19 @@ impl Propagator for Bulldozer {
     }
 }
 
-fn plan_toy(seed: u64) -> (bool, Vec<(Action, Vec<f64>)>) {
+/// Slice-rrt with simple guidance on the bulldozer world.
+fn run_toy(seed: u64, params: &PlannerParams) -> PlanResult {
     let scene = toy_scene();
     let mut sim = Bulldozer { scene: scene.clone(), counters: StepCounters::default() };
     let mut generator = SimpleGenerator::new(scene.robot.push_face);
     let mut policy = SimplePolicy;
-    let params = PlannerParams { iterations: 2000, time_limit_s: 0.0, shortcut_time_s: 0.0, ..Default::default() };
     let stop = AtomicBool::new(false);
     let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
-    let result = plan(Algorithm::SliceRrt, &scene, &mut sim, guidance, &params, seed, &stop, &mut Silent);
+    plan(Algorithm::SliceRrt, &scene, &mut sim, guidance, params, seed, &stop, &mut Silent)
+}
+
+fn plan_toy(seed: u64) -> (bool, Vec<(Action, Vec<f64>)>) {
+    let result = run_toy(seed, &PlannerParams { iterations: 2000, time_limit_s: 0.0, shortcut_time_s: 0.0, ..Default::default() });
     (result.solved, result.actions.iter().map(|s| (s.action, s.end.qpos.clone())).collect())
 }
 
@@ -146,19 +150,11 @@ fn the_planner_solves_a_toy_world_through_the_propagator_trait_alone() {
 
 #[test]
 fn a_plan_says_what_moved_the_box_on_its_way() {
-    let scene = toy_scene();
-    let mut sim = Bulldozer { scene: scene.clone(), counters: StepCounters::default() };
-    let mut generator = SimpleGenerator::new(scene.robot.push_face);
-    let mut policy = SimplePolicy;
-    let params = PlannerParams { iterations: 2000, time_limit_s: 0.0, shortcutters: "none".into(), ..Default::default() };
-    let stop = AtomicBool::new(false);
-    let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
-    let result = plan(Algorithm::SliceRrt, &scene, &mut sim, guidance, &params, 1, &stop, &mut Silent);
+    let result = run_toy(1, &PlannerParams { iterations: 2000, time_limit_s: 0.0, shortcutters: "none".into(), ..Default::default() });
     assert!(result.solved);
     let moves = result.stats.first_solution_object_moves.expect("a searched plan counts its moves");
     // Unshortened, the plan is the first solution: every action that moved the box is counted once.
-    let start = sim.start_state(&scene, &scene.start_qpos);
-    let mut before = start.objects.clone();
+    let mut before = toy_scene().start_objects.clone();
     let mut moved = 0;
     for s in &result.actions {
         moved += usize::from(crate::plan::objects_moved(&before, &s.end.objects));
