@@ -300,11 +300,13 @@ pub fn run(args: PlanArgs) -> Result<Outcome, nudge::Error> {
         );
         if threads > 1 && s.parallel_runs > 0 {
             eprintln!(
-                "threads: {} iterations run for the {} added ({} run ahead of time and not needed, {} run again because an earlier one changed their choice)",
+                "threads: {} iterations run for the {} added ({} run ahead of time and not needed, {} run again because an earlier one changed their choice: {} a nearer slice, {} a nearer node)",
                 s.parallel_runs,
                 s.iterations,
                 s.parallel_runs.saturating_sub(s.iterations + s.parallel_reruns),
-                s.parallel_reruns
+                s.parallel_reruns,
+                s.parallel_reruns_nearer_slice,
+                s.parallel_reruns - s.parallel_reruns_nearer_slice
             );
         }
         if result.solved {

@@ -101,15 +101,38 @@ pub enum Read {
     Composite { nodes: usize, robot: Pose2, objects: Vec<Pose2>, robot_weight: f64, distance: f64 },
 }
 
+/// Why a read no longer holds ([`Read::stale`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stale {
+    /// A slice added since is at least as near the sampled arrangement as the one chosen.
+    NearerSlice,
+    /// A node added since (to the chosen slice, for slice-rrt) is at least as near the robot
+    /// state or composite state the iteration steered from.
+    NearerNode,
+}
+
 impl Read {
     /// Whether the nodes and slices `tree` gained since the read leave every choice as it was.
     pub fn still_holds(&self, tree: &Tree) -> bool {
+        self.stale(tree).is_none()
+    }
+
+    /// What the nodes and slices `tree` gained since the read changed about its choices, if
+    /// anything (a nearer slice first: it changes everything after it).
+    pub fn stale(&self, tree: &Tree) -> Option<Stale> {
         match self {
             Read::Slice { nodes, slices, desired, slice, slice_distance, robot, near_distance } => {
-                (*slices..tree.slices.len()).all(|s| tree.slice_distance_to(s, desired) > *slice_distance)
-                    && (*nodes..tree.nodes.len()).all(|n| tree.nodes[n].slice != *slice || tree.robot_distance_to(n, robot) > *near_distance)
+                if !(*slices..tree.slices.len()).all(|s| tree.slice_distance_to(s, desired) > *slice_distance) {
+                    Some(Stale::NearerSlice)
+                } else if !(*nodes..tree.nodes.len()).all(|n| tree.nodes[n].slice != *slice || tree.robot_distance_to(n, robot) > *near_distance) {
+                    Some(Stale::NearerNode)
+                } else {
+                    None
+                }
             }
-            Read::Composite { nodes, robot, objects, robot_weight, distance } => (*nodes..tree.nodes.len()).all(|n| tree.composite_distance_to(n, robot, objects, *robot_weight) > *distance),
+            Read::Composite { nodes, robot, objects, robot_weight, distance } => {
+                (!(*nodes..tree.nodes.len()).all(|n| tree.composite_distance_to(n, robot, objects, *robot_weight) > *distance)).then_some(Stale::NearerNode)
+            }
         }
     }
 }
@@ -446,6 +469,31 @@ pub fn steer(a: &Pose2, b: &Pose2, limits: &ActionLimits, max_actions: u32) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_read_goes_stale_by_a_nearer_slice_or_a_nearer_node_and_says_which() {
+        let state = |robot: Pose2, object: Pose2| RestState { integration: vec![], qpos: vec![], robot, objects: vec![object] };
+        let step = |end: RestState| vec![EdgeStep { action: Action { ctrl: [0.0; 3], push_steps: 1 }, kind: ActionKind::Transit, intended: ActionKind::Transit, settle_steps: 0, end }];
+        let box_at = |x: f64| Pose2::new(x, 0.0, 0.0);
+        let mut tree = Tree::new(state(Pose2::default(), box_at(0.0)), 1e-3, 0.02, 0.1);
+        // An iteration read the one-slice tree: desired box at x = 1, robot wanted at (0.5, 0.5).
+        let (desired, robot) = (vec![box_at(1.0)], Pose2::new(0.5, 0.5, 0.0));
+        let slice = tree.nearest_slice(&desired);
+        let near = tree.nearest_in_slice(slice, &robot);
+        let read = Read::Slice { nodes: 1, slices: 1, slice_distance: tree.slice_distance_to(slice, &desired), near_distance: tree.robot_distance_to(near, &robot), desired, slice, robot };
+        assert_eq!(read.stale(&tree), None);
+        // A node in the same slice but further from the robot state leaves the choice as it was.
+        tree.add(0, step(state(Pose2::new(-1.0, 0.0, 0.0), box_at(0.0))));
+        assert_eq!(read.stale(&tree), None);
+        assert!(read.still_holds(&tree));
+        // One nearer the robot state changes the node it steers from.
+        tree.add(0, step(state(Pose2::new(0.4, 0.4, 0.0), box_at(0.0))));
+        assert_eq!(read.stale(&tree), Some(Stale::NearerNode));
+        // A slice nearer the desired arrangement changes everything; it is the reason given.
+        tree.add(0, step(state(Pose2::default(), box_at(0.8))));
+        assert_eq!(read.stale(&tree), Some(Stale::NearerSlice));
+        assert!(!read.still_holds(&tree));
+    }
 
     #[test]
     fn stop_reason_names_are_the_ones_serde_writes_and_read_back() {

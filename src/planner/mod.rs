@@ -93,6 +93,10 @@ pub struct Stats {
     pub parallel_runs: u64,
     #[serde(skip)]
     pub parallel_reruns: u64,
+    /// Of those run again, how many because a nearer slice had been added (the rest: a nearer
+    /// node in the chosen slice, or for hybrid-rrt a nearer composite state).
+    #[serde(skip)]
+    pub parallel_reruns_nearer_slice: u64,
 }
 
 /// How many actions of a path moved an object (by more than [`crate::plan::MOVED_TOLERANCE`]),

@@ -15,7 +15,7 @@
 //! (an iteration run again counts once, as it ran the last time; iterations run ahead and then
 //! not needed count nothing), so those do not depend on timing either.
 
-use super::context::{Explorer, Extension, Progress, Read, Search};
+use super::context::{Explorer, Extension, Progress, Read, Search, Stale};
 use super::tree::Tree;
 use super::{hybrid_rrt, slice_rrt, Algorithm};
 use crate::physics::StepCounters;
@@ -195,10 +195,12 @@ pub(crate) fn search_loop(algorithm: Algorithm, search: &mut Search, helpers: &m
                     s = changed.wait(s).unwrap_or_else(|e| e.into_inner());
                 }
             };
-            let done = match ready {
-                Some(d) if d.read.still_holds(&tree.read().unwrap_or_else(|e| e.into_inner())) => d,
-                ahead_of_time => {
+            let stale = ready.as_ref().map(|d| d.read.stale(&tree.read().unwrap_or_else(|e| e.into_inner())));
+            let done = match (ready, stale) {
+                (Some(d), Some(None)) => d,
+                (ahead_of_time, why) => {
                     search.stats.parallel_reruns += u64::from(ahead_of_time.is_some());
+                    search.stats.parallel_reruns_nearer_slice += u64::from(why == Some(Some(Stale::NearerSlice)));
                     lock(&schedule).runs += 1;
                     run(algorithm, &mut search.ex, &tree, seed, j)
                 }
