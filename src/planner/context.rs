@@ -112,13 +112,9 @@ pub enum Stale {
 }
 
 impl Read {
-    /// Whether the nodes and slices `tree` gained since the read leave every choice as it was.
-    pub fn still_holds(&self, tree: &Tree) -> bool {
-        self.stale(tree).is_none()
-    }
-
     /// What the nodes and slices `tree` gained since the read changed about its choices, if
-    /// anything (a nearer slice first: it changes everything after it).
+    /// anything (a nearer slice first: it changes everything after it); `None` when every
+    /// choice is as it was.
     pub fn stale(&self, tree: &Tree) -> Option<Stale> {
         match self {
             Read::Slice { nodes, slices, desired, slice, slice_distance, robot, near_distance } => {
@@ -485,14 +481,12 @@ mod tests {
         // A node in the same slice but further from the robot state leaves the choice as it was.
         tree.add(0, step(state(Pose2::new(-1.0, 0.0, 0.0), box_at(0.0))));
         assert_eq!(read.stale(&tree), None);
-        assert!(read.still_holds(&tree));
         // One nearer the robot state changes the node it steers from.
         tree.add(0, step(state(Pose2::new(0.4, 0.4, 0.0), box_at(0.0))));
         assert_eq!(read.stale(&tree), Some(Stale::NearerNode));
         // A slice nearer the desired arrangement changes everything; it is the reason given.
         tree.add(0, step(state(Pose2::default(), box_at(0.8))));
         assert_eq!(read.stale(&tree), Some(Stale::NearerSlice));
-        assert!(!read.still_holds(&tree));
     }
 
     #[test]

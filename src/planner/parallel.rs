@@ -6,7 +6,7 @@
 //! each against the tree as it stands when it starts, and the calling thread adds them to the
 //! tree strictly in order. Before adding iteration j it checks whether the nodes added since j
 //! read the tree would have changed j's choices (a nearer slice, or a nearer node in the chosen
-//! slice: [`Read::still_holds`]); if so, it runs j again against the tree as it is now. So the
+//! slice: [`Read::stale`]); if so, it runs j again against the tree as it is now. So the
 //! tree grows exactly as it would if one thread ran the iterations one after the other: the same
 //! seed gives the same plan whatever the number of threads (two or more; one thread runs the
 //! plain search, on a single stream), on any machine and under any load.
@@ -195,12 +195,12 @@ pub(crate) fn search_loop(algorithm: Algorithm, search: &mut Search, helpers: &m
                     s = changed.wait(s).unwrap_or_else(|e| e.into_inner());
                 }
             };
-            let stale = ready.as_ref().map(|d| d.read.stale(&tree.read().unwrap_or_else(|e| e.into_inner())));
-            let done = match (ready, stale) {
-                (Some(d), Some(None)) => d,
-                (ahead_of_time, why) => {
+            let stale = ready.as_ref().and_then(|d| d.read.stale(&tree.read().unwrap_or_else(|e| e.into_inner())));
+            let done = match ready {
+                Some(d) if stale.is_none() => d,
+                ahead_of_time => {
                     search.stats.parallel_reruns += u64::from(ahead_of_time.is_some());
-                    search.stats.parallel_reruns_nearer_slice += u64::from(why == Some(Some(Stale::NearerSlice)));
+                    search.stats.parallel_reruns_nearer_slice += u64::from(stale == Some(Stale::NearerSlice));
                     lock(&schedule).runs += 1;
                     run(algorithm, &mut search.ex, &tree, seed, j)
                 }
