@@ -16,7 +16,8 @@ How the authors' numbers become MJCF (scenes/README.md, "The paper's scenarios")
   theta is a nudge robot at theta + pi/2;
 - static_collisions_allowed: false becomes nudge_object_obstacle_contact 0;
 - the planner settings the authors' problem files give (biases 0.1, random-action probability
-  0.001, naive shortcutting) become the scene's nudge_params.
+  0.001, naive shortcutting) become the scene's nudge_params, with the longest action held
+  0.9 s: as far as the authors' longest ramped action reaches (0.54 m).
 """
 import math
 import os
@@ -99,8 +100,11 @@ SCENARIOS = {
 }
 
 # The authors' problem files set the three biases to 0.1 (nudge's defaults) and no
-# action_noise, whose default in their planner is 0.001; they shortcut naively.
-PARAMS = "p_rand=0.001 shortcutters=naive"
+# action_noise, whose default in their planner is 0.001; they shortcut naively. Their action's
+# duration (at most 0.6 s) is the plateau of a ramped velocity (RampVelocityControl: ramps of
+# v / a each side, 0.3 s at 0.6 m/s and 2 m/s^2), so one action reaches 0.6 * (0.6 + 0.3) =
+# 0.54 m; nudge holds its velocity (guide part 2), and reaches as far in 0.9 s.
+PARAMS = "p_rand=0.001 max_duration=0.9 shortcutters=naive"
 OBJECT_HALF_HEIGHT = 0.03
 WALL_HALF_HEIGHT = 0.05
 COLOURS = ["0.2 0.7 0.3 1", "0.9 0.6 0.1 1", "0.6 0.3 0.8 1", "0.1 0.6 0.8 1", "0.8 0.8 0.2 1", "0.5 0.5 0.5 1"]

@@ -140,7 +140,16 @@ fn paper_scenes_carry_the_authors_contact_rule_and_planner_settings() {
         // blacklisted is nudge's default (objects may, the robot may not).
         let allowed = want["planner"]["collision_policy"]["static_collisions_allowed"].as_bool().unwrap();
         assert_eq!(got["object_obstacle_contact"].as_bool().unwrap(), allowed, "{ours}: object-obstacle contact");
-        assert_eq!(got["planner_defaults"], serde_json::json!(["p_rand=0.001", "shortcutters=naive"]), "{ours}: nudge_params");
+        let items: Vec<&str> = got["planner_defaults"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
+        assert_eq!((items.len(), items[0], items[2]), (3, "p_rand=0.001", "shortcutters=naive"), "{ours}: nudge_params {items:?}");
+        // The authors' duration is a ramped velocity's plateau: their longest straight action
+        // (top speed along x) reaches v (plateau + v / a), which a held velocity covers in
+        // plateau + v / a.
+        let limits = &want["planner"]["control_limits"];
+        let (v, a) = (f(&limits["velocity_limits"][0]), f(&limits["acceleration_limits"][0]));
+        let reach_s = f(&limits["duration_limits"][1]) + v / a;
+        let held: f64 = items[1].strip_prefix("max_duration=").unwrap_or_else(|| panic!("{ours}: {items:?}")).parse().unwrap();
+        assert!((held - reach_s).abs() < 1e-9, "{ours}: max_duration {held}, the authors' reach takes {reach_s} s");
         assert!(got["start_problems"].as_array().unwrap().is_empty(), "{ours}: {}", got["start_problems"]);
     }
 }
