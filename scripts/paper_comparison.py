@@ -74,7 +74,9 @@ def main(path):
             secs = median([r["first_solution_time_s"] for r in solved])
             steps = median([r["first_solution_mj_steps"] for r in solved])
             acts = median([r["plan_actions"] for r in solved])
-            print(f"| `{scene}` | `{c}` | {len(solved)} / {len(rs)} | {fmt(its)} | {fmt(secs, 1)} | {fmt(steps)} | {fmt(acts)} |")
+            # A median of an even count can end in .5; rounding it would hide half an action.
+            half = lambda x: fmt(x, 1) if x is not None and x % 1 else fmt(x)
+            print(f"| `{scene}` | `{c}` | {len(solved)} / {len(rs)} | {half(its)} | {fmt(secs, 1)} | {half(steps)} | {half(acts)} |")
 
 
 if __name__ == "__main__":
