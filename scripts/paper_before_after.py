@@ -1,0 +1,113 @@
+#!/usr/bin/env python3
+"""Two studies of the paper scenes side by side, and slice-rrt:learned against issue 19's targets.
+
+    python3 scripts/paper_before_after.py results/paper.jsonl results/aside/paper_held_0.6s.jsonl
+
+Prints two Markdown tables (BENCHMARKS.md §8.1): every cell with at least 20 trials in the first
+file, before (second file) -> after (first file): solved trials, median iterations, censored
+median MuJoCo steps (an unsolved trial counts above every solved one), median plan actions and
+motion time; then slice-rrt:learned of the first file against the authors' recorded medians
+(scripts/paper_comparison.py) and against hybrid-rrt:simple. Exits 2 naming a file that is not
+a records file.
+"""
+import json
+import statistics as st
+import sys
+from collections import defaultdict
+
+AUTHORS = {"slalom": (258, 11), "slalom_slippery": (449, 13), "long_slalom": (550, 21), "dual_slalom": (1674, 32), "abc": (825, 29), "obstacle_wall": (364, 15), "door": (None, None)}
+CONFIGS = ("slice-rrt:learned", "slice-rrt:simple", "hybrid-rrt:simple")
+INF = float("inf")
+
+
+def load(path):
+    cells, n = defaultdict(list), 0
+    try:
+        with open(path) as f:
+            for n, line in enumerate(f, 1):
+                if line.strip():
+                    r = json.loads(line)
+                    if r.get("exit_reason") != "interrupted":
+                        cells[r["scene"], r["configuration"]].append(r)
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
+        print(f"paper_before_after.py: {path}{f' line {n}' if n else ''}: not a records file ({e})", file=sys.stderr)
+        sys.exit(2)
+    return cells
+
+
+def censored(v):
+    return st.median(r["first_solution_mj_steps"] if r["solved"] else INF for r in v)
+
+
+def median(v, key):
+    solved = [r[key] for r in v if r["solved"]]
+    return st.median(solved) if solved else None
+
+
+def fmt(x, digits=0):
+    if x is None:
+        return "—"
+    if x == INF:
+        return "unsolved"
+    return f"{x:,.{digits}f}"
+
+
+def half(x):
+    """A median of an even count can end in .5: keep the half."""
+    return fmt(x, 1 if x is not None and x % 1 else 0)
+
+
+def main(after_path, before_path):
+    after, before = load(after_path), load(before_path)
+    solved = lambda v: sum(r["solved"] for r in v)
+    print("| scene | configuration | solved, 0.6 s / 0.9 s | iterations | censored median steps | plan actions (naive) | motion s |")
+    print("| :-- | :-- | --: | --: | --: | --: | --: |")
+    for scene in AUTHORS:
+        for c in CONFIGS:
+            a, b = before.get((scene, c), []), after.get((scene, c), [])
+            if len(b) < 20:
+                continue
+            pairs = [(fmt(median(a, "first_solution_iteration")), fmt(median(b, "first_solution_iteration"))),
+                     (fmt(censored(a)), fmt(censored(b))),
+                     (half(median(a, "plan_actions")), half(median(b, "plan_actions"))),
+                     (fmt(median(a, "plan_duration"), 1), fmt(median(b, "plan_duration"), 1))]
+            print(f"| `{scene}` | `{c}` | {solved(a)} / {solved(b)} | " + " | ".join(f"{x} → {y}" for x, y in pairs) + " |")
+    print()
+    print("| scene | iterations ≤ authors' | plan actions ≤ authors' | success ≥ 0.9 | vs hybrid-rrt:simple, censored MuJoCo steps (≥ 2x) |")
+    print("| :-- | :-- | :-- | :-- | :-- |")
+    for scene, (authors_it, authors_actions) in AUTHORS.items():
+        v, h = after.get((scene, "slice-rrt:learned"), []), after.get((scene, "hybrid-rrt:simple"), [])
+        if not v:
+            continue
+        it, actions = median(v, "first_solution_iteration"), median(v, "plan_actions")
+        verdict = lambda ok: "met" if ok else "missed"
+        if authors_it is None:
+            its = f"{fmt(it)} (no authors' runs)"
+        else:
+            its = f"{fmt(it)} {'≤' if it <= authors_it else '>'} {fmt(authors_it)}: {verdict(it <= authors_it)}"
+        if authors_actions is None:
+            acts = half(actions)
+        else:
+            acts = f"{half(actions)} {'≤' if actions <= authors_actions else '>'} {authors_actions}: {verdict(actions <= authors_actions)}"
+        success = f"{solved(v)}/{len(v)}: {verdict(solved(v) >= 0.9 * len(v))}"
+        if len(h) < 20:
+            hybrid = "hybrid-rrt not run again (§8.2: 0.6 s)"
+        else:
+            hs, ls = censored(h), censored(v)
+            tail = f" (hybrid solved {solved(h)} of {len(h)}): "
+            if ls == INF:
+                hybrid = "not shown (both censored medians unsolved)"
+            elif hs == INF:
+                # Beyond its shortest unsolved run, which ran to the cap.
+                hybrid = f"> {min(r['mj_steps'] for r in h if not r['solved']) / ls:.1f}x less" + tail + "met"
+            else:
+                r = hs / ls
+                hybrid = (f"{r:.1f}x less" if r >= 1 else f"hybrid needs {r:.2f}x slice-rrt's") + tail + verdict(r >= 2)
+        print(f"| {scene} | {its} | {acts} | {success} | {hybrid} |")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3 or any(a.startswith("-") for a in sys.argv[1:]):
+        print("usage: " + __doc__.strip().splitlines()[2].strip(), file=sys.stderr)
+        sys.exit(2)
+    main(sys.argv[1], sys.argv[2])
