@@ -116,3 +116,37 @@ fn a_half_set_or_malformed_slurm_environment_is_bad_input() {
     assert_bad(&datagen_shard(&out, &["--shard", "5/4"], &[]), &["--shard '5/4'"]);
     assert!(!out.exists());
 }
+
+/// `--duration-range` sets the push durations: every row's duration lies in it, and the file's
+/// `meta` records it (training reads the policy's duration head from there). A reversed or
+/// non-positive range is bad input that names the flag.
+#[test]
+fn the_duration_range_bounds_every_push_and_is_recorded() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("d.npz");
+    let o = Command::new(env!("CARGO_BIN_EXE_nudge"))
+        .args(["datagen", "--robot", "mjcf/robots/gripper.xml", "--samples", "60", "--chunk", "30", "--quiet", "--threads", "1", "--duration-range", "0.7,0.9", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let arrays = nudge::datagen::npz::read(&std::fs::read(&out).unwrap()).unwrap();
+    let u = arrays.iter().find(|a| a.name == "u").unwrap();
+    assert_eq!((u.descr.as_str(), u.shape.as_slice()), ("<f8", [60, 4].as_slice()));
+    let values: Vec<f64> = u.data.chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap())).collect();
+    // One step is 2 ms; an action holds a whole number of steps.
+    let durations: Vec<f64> = values.chunks_exact(4).map(|row| row[3]).collect();
+    assert!(durations.iter().all(|d| (0.7 - 0.002..=0.9 + 0.002).contains(d)), "{durations:?}");
+    assert!(durations.iter().any(|d| *d > 0.8), "{durations:?}");
+    let meta: serde_json::Value = serde_json::from_str(&arrays.iter().find(|a| a.name == "meta").unwrap().text().unwrap()).unwrap();
+    assert_eq!(meta["ranges"]["duration"], serde_json::json!([0.7, 0.9]));
+    for bad in ["0.9,0.7", "0,0.5", "0.2"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_nudge"))
+            .args(["datagen", "--robot", "mjcf/robots/gripper.xml", "--samples", "10", "--duration-range", bad, "--out"])
+            .arg(dir.path().join("e.npz"))
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains("--duration-range"), "{bad}: {}", String::from_utf8_lossy(&o.stderr));
+    }
+}

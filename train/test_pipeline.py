@@ -168,6 +168,23 @@ class Export(unittest.TestCase):
         with self.assertRaises(export.ExportError):
             export.check(m, lambda obs: self.nets.policy(wrong, obs), {"obs": self.obs})
 
+    def test_duration_head_spans_the_datas_range(self):
+        import jax
+        import jax.numpy as jnp
+
+        from nudge_train import data, export
+
+        # the range comes from the data's meta, with the old fixed range for files without one
+        self.assertEqual(data.duration_range({"ranges": {"duration": [0.05, 0.9]}}), (0.05, 0.9))
+        self.assertEqual(data.duration_range({}), (data.DURATION_MIN, data.DURATION_MAX))
+        self.assertEqual(data.duration_range({"ranges": {"duration": [0.9, 0.05]}}), (data.DURATION_MIN, data.DURATION_MAX))
+        pp = self.nets.init_policy(jax.random.PRNGKey(4), [16, 16], self.pp["norm"], (0.05, 0.9))
+        a = np.asarray(self.nets.policy(pp, jnp.asarray(self.obs * 50)))
+        self.assertTrue(np.all((a[:, 3] >= 0.05 - 1e-6) & (a[:, 3] <= 0.9 + 1e-6)))
+        self.assertGreater(a[:, 3].max(), 0.6)  # saturated inputs reach past the old 0.6 s
+        self.assertLess(export.check(export.policy_graph(pp), lambda obs: self.nets.policy(pp, obs),
+                                     {"obs": self.obs * 50}), 1e-5)
+
     def test_policy_limits_and_start_states(self):
         import jax.numpy as jnp
 

@@ -35,6 +35,11 @@ pub struct DatagenArgs {
     /// Object floor frictions, LO,HI, drawn log-uniformly (default 0.05,1).
     #[arg(long, value_name = "LO,HI")]
     pub friction_range: Option<String>,
+    /// Push durations, LO,HI s, drawn uniformly (default 0.05,0.6). The trained policy's
+    /// duration head spans this range, so it should cover the longest action the robot's scenes
+    /// allow (the paper scenes allow 0.9 s).
+    #[arg(long, value_name = "LO,HI")]
+    pub duration_range: Option<String>,
     /// Make only shard K of N (K in 1..=N): a contiguous range of the tasks (of --chunk samples
     /// each), to split a job over machines; `nudge datagen merge` joins the shards into the file
     /// one run writes. Without it, a Slurm array task takes its shard from
@@ -94,6 +99,9 @@ pub fn run(args: DatagenArgs) -> Result<Outcome, nudge::Error> {
     }
     if let Some(text) = &args.friction_range {
         ranges.friction = positive_range("--friction-range", text)?;
+    }
+    if let Some(text) = &args.duration_range {
+        ranges.duration = positive_range("--duration-range", text)?;
     }
     let settings = DatagenSettings { robot, actuators: args.actuators.clone(), samples: args.samples, seed: args.seed, threads, chunk: args.chunk, ranges, shard: choice.shard };
     if choice.source != nudge::shard::ShardSource::Whole {

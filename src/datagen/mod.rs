@@ -11,7 +11,7 @@
 //!   edge, facing the object within N(0, 0.6 rad) (20% of samples: uniform yaw), not touching it;
 //! - action: 70% aimed at the object (direction within N(0, 0.4 rad), speed in [0.1, 0.6] m/s),
 //!   30% uniform over the velocity limits; yaw rate uniform over its limits, scaled by 0.3 for
-//!   aimed actions; duration uniform in [0.05, 0.6] s.
+//!   aimed actions; duration uniform in [0.05, 0.6] s (`Ranges::duration`, `--duration-range`).
 //!
 //! Samples come in tasks of `chunk` samples that share one object (one compiled model); task k
 //! draws from ChaCha8(seed) on stream k, so the file depends on the seed, not on the threads.

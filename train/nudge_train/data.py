@@ -30,11 +30,22 @@ COND_NAMES = ("desired_dx", "desired_dy", "desired_dyaw", "half_x", "half_y", "m
 POSE_NAMES = ("robot_x", "robot_y", "robot_cos_yaw", "robot_sin_yaw")
 DISPLACEMENT_NAMES = ("dx", "dy", "dyaw")
 
-# Action limits of the policy (the paper's control limits).
+# Action limits of the policy (the paper's control limits). The duration range is the data's
+# own (`meta.ranges.duration`, `nudge datagen --duration-range`); these two are its default, for
+# data that does not record it.
 SPEED_MAX = 0.6
 VYAW_MAX = 1.4
 DURATION_MIN = 0.05
 DURATION_MAX = 0.6
+
+
+def duration_range(meta: dict) -> tuple[float, float]:
+    """The push durations the data was drawn from, (lo, hi) s: the policy's duration head spans
+    it. `meta.ranges.duration` when the file records it, else (DURATION_MIN, DURATION_MAX)."""
+    d = (meta.get("ranges") or {}).get("duration") if isinstance(meta.get("ranges"), dict) else None
+    if isinstance(d, list) and len(d) == 2 and all(isinstance(v, (int, float)) for v in d) and 0 < d[0] <= d[1]:
+        return float(d[0]), float(d[1])
+    return DURATION_MIN, DURATION_MAX
 
 
 class DataError(ValueError):
@@ -145,9 +156,10 @@ def load(path: str, min_rows: int = 64) -> Dataset:
     if np.any(nu[:, :2] <= 0) or np.any(nu[:, 2] <= 0) or np.any(nu[:, 3] < 0):
         raise DataError(f"{path}: `nu` needs positive half-extents and mass and non-negative friction")
     lim = np.array([SPEED_MAX, SPEED_MAX, VYAW_MAX]) * (1 + 1e-6)
-    if np.any(np.abs(u[:, :3]) > lim) or np.any(u[:, 3] < DURATION_MIN * (1 - 1e-6)) \
-            or np.any(u[:, 3] > DURATION_MAX * (1 + 1e-6)):
-        notes.append("some actions lie outside the policy's limits (|v|<=0.6, |vyaw|<=1.4, T in [0.05,0.6])")
+    t_lo, t_hi = duration_range(meta)
+    if np.any(np.abs(u[:, :3]) > lim) or np.any(u[:, 3] < t_lo * (1 - 1e-6)) \
+            or np.any(u[:, 3] > t_hi * (1 + 1e-6)):
+        notes.append(f"some actions lie outside the policy's limits (|v|<=0.6, |vyaw|<=1.4, T in [{t_lo:g},{t_hi:g}])")
     if np.any(np.abs(dx[:, 2]) > np.pi + 1e-9):
         notes.append("dx_o yaw outside [-pi, pi]: wrapped")
         dx = dx.copy()

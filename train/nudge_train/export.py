@@ -10,7 +10,7 @@ import onnx
 from onnx import TensorProto, helper, numpy_helper
 
 from . import nets
-from .data import DURATION_MAX, DURATION_MIN, SPEED_MAX, VYAW_MAX
+from .data import SPEED_MAX, VYAW_MAX
 
 OPSET = 17
 IR_VERSION = 8
@@ -129,7 +129,8 @@ def policy_graph(pp):
     d = g.unit(g.cols(o, [1, 2]), nets.DIR_EPS)
     v = g.op("Mul", [d, speed])
     vyaw = g.scale_shift(g.op("Tanh", [g.cols(o, [3])]), VYAW_MAX)
-    dur = g.scale_shift(g.op("Sigmoid", [g.cols(o, [4])]), DURATION_MAX - DURATION_MIN, DURATION_MIN)
+    lo, hi = (float(v) for v in pp["duration"])
+    dur = g.scale_shift(g.op("Sigmoid", [g.cols(o, [4])]), hi - lo, lo)
     g.output(g.op("Concat", [v, vyaw, dur], axis=1), "action", 4)
     return g.model("policy: (robot x, y, cos yaw, sin yaw; desired dx, dy, dyaw; half_x, half_y, mass, friction) "
                    "in the object frame -> action (vx, vy, vyaw, duration_s), velocity in the object frame")

@@ -103,8 +103,11 @@ def forward_sigma2(params, x12):
 
 # ---------------------------------------------------------------- policy
 
-def init_policy(key, hidden, norm_obs):
-    return {"net": init_mlp(key, [11, *hidden, 5], last_scale=0.1), "norm": norm_obs}
+def init_policy(key, hidden, norm_obs, duration=(DURATION_MIN, DURATION_MAX)):
+    """`duration` (lo, hi) s: the range the duration head spans (the data's, `data.duration_range`);
+    it is held in the parameters, untrained, so that the exported graph carries it."""
+    return {"net": init_mlp(key, [11, *hidden, 5], last_scale=0.1), "norm": norm_obs,
+            "duration": jnp.asarray(duration, jnp.float32)}
 
 
 def policy(params, obs11, with_raw=False):
@@ -114,7 +117,8 @@ def policy(params, obs11, with_raw=False):
     d = o[..., 1:3]
     d = d / jnp.sqrt(jnp.sum(d * d, axis=-1, keepdims=True) + DIR_EPS)
     vyaw = VYAW_MAX * jnp.tanh(o[..., 3:4])
-    dur = DURATION_MIN + (DURATION_MAX - DURATION_MIN) * jax.nn.sigmoid(o[..., 4:5])
+    lo, hi = params["duration"][0], params["duration"][1]
+    dur = lo + (hi - lo) * jax.nn.sigmoid(o[..., 4:5])
     a = jnp.concatenate([speed * d, vyaw, dur], -1)
     return (a, o) if with_raw else a
 
@@ -135,14 +139,14 @@ def mean_distance(fparams, obs11, action, weights):
     return jnp.sum(weights * jnp.square(mu - obs11[..., 4:7]), -1)
 
 
-def naive_action(obs11):
+def naive_action(obs11, duration=(DURATION_MIN, DURATION_MAX)):
     """Baseline ("push straight at the target", the paper's simple policy): full speed in a
     straight line from the robot towards the object's target position, no rotation, for as long
     as the robot needs to reach that position (clipped to the duration limits)."""
     to = obs11[..., 4:6] - obs11[..., 0:2]
     dist = jnp.sqrt(jnp.sum(to * to, -1, keepdims=True) + 1e-12)
     v = SPEED_MAX * to / dist
-    dur = jnp.clip(dist / SPEED_MAX, DURATION_MIN, DURATION_MAX)
+    dur = jnp.clip(dist / SPEED_MAX, duration[0], duration[1])
     return jnp.concatenate([v, jnp.zeros_like(dur), dur], -1)
 
 

@@ -182,7 +182,7 @@ def _run(data_path, out_dir, profile, seed, temperature, max_translation, max_ro
         "nu_ranges": summ["nu_ranges"],
         "action_limits": {"speed_max_m_s": D.SPEED_MAX, "vx_m_s": [-D.SPEED_MAX, D.SPEED_MAX],
                           "vy_m_s": [-D.SPEED_MAX, D.SPEED_MAX], "vyaw_rad_s": [-D.VYAW_MAX, D.VYAW_MAX],
-                          "duration_s": [D.DURATION_MIN, D.DURATION_MAX]},
+                          "duration_s": list(D.duration_range(ds.meta))},
         "desired_displacement_range": gr,
         "generator": {"latent_dim": cfg["gan"]["latent"], "z_distribution": "standard normal N(0, I)",
                       "position_range_m": pos_scale,

@@ -17,7 +17,8 @@ import numpy as np
 import optax
 
 from . import nets
-from .data import DURATION_MAX, DURATION_MIN, SPEED_MAX, VYAW_MAX
+from . import data as D
+from .data import SPEED_MAX, VYAW_MAX
 
 
 def sample_goals(key, n, max_translation, max_rotation):
@@ -28,37 +29,37 @@ def sample_goals(key, n, max_translation, max_rotation):
     return jnp.stack([r * jnp.cos(a), r * jnp.sin(a), dyaw], -1)
 
 
-def random_actions(key, n, k):
+def random_actions(key, n, k, duration):
     """k uniform actions per row: speed in [0, 0.6], direction uniform, vyaw, duration uniform."""
     k1, k2, k3, k4 = jax.random.split(key, 4)
     sp = SPEED_MAX * jax.random.uniform(k1, (n, k, 1))
     ang = jax.random.uniform(k2, (n, k, 1), minval=-jnp.pi, maxval=jnp.pi)
     vyaw = jax.random.uniform(k3, (n, k, 1), minval=-VYAW_MAX, maxval=VYAW_MAX)
-    dur = jax.random.uniform(k4, (n, k, 1), minval=DURATION_MIN, maxval=DURATION_MAX)
+    dur = jax.random.uniform(k4, (n, k, 1), minval=duration[0], maxval=duration[1])
     return jnp.concatenate([sp * jnp.cos(ang), sp * jnp.sin(ang), vyaw, dur], -1), ang
 
 
-def clip_action(a):
+def clip_action(a, duration):
     v = a[..., 0:2]
     sp = jnp.sqrt(jnp.sum(v * v, -1, keepdims=True) + 1e-12)
     v = v * jnp.minimum(1.0, SPEED_MAX / sp)
     return jnp.concatenate([v, jnp.clip(a[..., 2:3], -VYAW_MAX, VYAW_MAX),
-                            jnp.clip(a[..., 3:4], DURATION_MIN, DURATION_MAX)], -1)
+                            jnp.clip(a[..., 3:4], duration[0], duration[1])], -1)
 
 
-def search_best(key, obs, a_pol, fparams, w, k):
+def search_best(key, obs, a_pol, fparams, w, k, duration):
     """The best action under Eq. (2) among the policy's own, k uniform random ones, k/2 aimed at
     the object's centre (direction noise 0.3 rad) and k/2 perturbations of the policy's action."""
     n = obs.shape[0]
     k1, k2, k3, k4 = jax.random.split(key, 4)
-    uni, _ = random_actions(k1, n, k)
-    aim, _ = random_actions(k2, n, k // 2)
+    uni, _ = random_actions(k1, n, k, duration)
+    aim, _ = random_actions(k2, n, k // 2, duration)
     to = -obs[:, None, 0:2]
     ang = jnp.arctan2(to[..., 1], to[..., 0]) + 0.3 * jax.random.normal(k4, (n, k // 2))
     sp = jnp.sqrt(jnp.sum(aim[..., 0:2] ** 2, -1))
     aim = aim.at[..., 0].set(sp * jnp.cos(ang)).at[..., 1].set(sp * jnp.sin(ang))
     sd = jnp.asarray([0.1, 0.1, 0.3, 0.08], jnp.float32)
-    loc = clip_action(a_pol[:, None, :] + sd * jax.random.normal(k3, (n, k // 2, 4)))
+    loc = clip_action(a_pol[:, None, :] + sd * jax.random.normal(k3, (n, k // 2, 4)), duration)
     cand = jnp.concatenate([a_pol[:, None, :], uni, aim, loc], 1)  # (n, 1 + 2k, 4)
     m = cand.shape[1]
     o = jnp.broadcast_to(obs[:, None, :], (n, m, obs.shape[1]))
@@ -82,21 +83,23 @@ def train(ds, fparams, cfg, goal_range, weights, key, log=print):
     mt, mr = goal_range["max_translation_m"], goal_range["max_rotation_rad"]
     k_norm, k_init, k_train, k_eval = jax.random.split(key, 4)
     norm = nets.make_norm(np.asarray(sample_tuples(k_norm, xr, nu, 20000, mt, mr)))
-    params = nets.init_policy(k_init, cfg["hidden"], norm)
+    duration = D.duration_range(ds.meta)
+    params = nets.init_policy(k_init, cfg["hidden"], norm, duration)
+    dur_param = params["duration"]
     steps, chunk, bs = cfg["steps"], cfg["log_every"], cfg["batch"]
     n_chunks = max(1, steps // chunk)
     sched = optax.cosine_decay_schedule(cfg["lr"], n_chunks * chunk, alpha=0.05)
     opt = optax.adam(sched)
     opt_state = opt.init(params["net"])
 
-    scale = jnp.asarray([SPEED_MAX, SPEED_MAX, VYAW_MAX, DURATION_MAX - DURATION_MIN], jnp.float32)
+    scale = jnp.asarray([SPEED_MAX, SPEED_MAX, VYAW_MAX, duration[1] - duration[0]], jnp.float32)
     n_search, warm = cfg["search_batch"], max(1, int(cfg["search_fraction"] * n_chunks * chunk))
     beta0 = cfg["search_weight"]
 
     def loss_fn(net, norm, k, xr_a, nu_a, beta):
         k1, k2 = jax.random.split(k)
         obs = sample_tuples(k1, xr_a, nu_a, bs, mt, mr)
-        p = {"net": net, "norm": norm}
+        p = {"net": net, "norm": norm, "duration": dur_param}
         a, raw = nets.policy(p, obs, with_raw=True)
         L = jnp.mean(nets.expected_distance(fparams, obs, a, w))
         # keep the raw direction vector near unit length (only its direction is used; a short one
@@ -106,7 +109,7 @@ def train(ds, fparams, cfg, goal_range, weights, key, log=print):
             return L + ring, L
         # search-guided warm start: regress towards the best of K candidate actions (Eq. 2)
         o, ao = obs[:n_search], jax.lax.stop_gradient(a[:n_search])
-        best = search_best(k2, o, ao, fparams, w, cfg["search_candidates"])
+        best = search_best(k2, o, ao, fparams, w, cfg["search_candidates"], duration)
         reg = jnp.mean(jnp.square((a[:n_search] - best) / scale))
         return L + ring + beta * reg, L
 
@@ -132,7 +135,7 @@ def train(ds, fparams, cfg, goal_range, weights, key, log=print):
         hist["loss"].append(float(l))
         if c == 0 or (c + 1) % max(1, n_chunks // 5) == 0 or c == n_chunks - 1:
             log(f"  policy step {(c + 1) * chunk:6d}/{n_chunks * chunk}: expected distance {float(l):.5f}")
-    params = {"net": net, "norm": norm}
+    params = {"net": net, "norm": norm, "duration": dur_param}
     ev = evaluate(params, fparams, xr, nu, mt, mr, w, k_eval)
     ev["time_s"] = round(time.time() - t0, 2)
     return params, hist, ev
@@ -154,10 +157,12 @@ def behind_states(obs, dist=0.25):
 
 
 def compare(pparams, fparams, obs, w):
+    duration = tuple(float(v) for v in np.asarray(pparams["duration"]))
+
     @jax.jit
     def f(obs):
         ap = nets.policy(pparams, obs)
-        an = nets.naive_action(obs)
+        an = nets.naive_action(obs, duration)
         a0 = jnp.concatenate([jnp.zeros_like(ap[:, :3]), jnp.full_like(ap[:, 3:], 0.05)], -1)
         out = {}
         for name, a in (("policy", ap), ("naive", an), ("still", a0)):
