@@ -2,14 +2,16 @@
 """Two studies of the paper scenes side by side, and slice-rrt:learned against issue 19's targets.
 
     python3 scripts/paper_before_after.py results/paper.jsonl results/aside/paper_held_0.6s.jsonl
+    python3 scripts/paper_before_after.py AFTER.jsonl BEFORE.jsonl --labels "first models,retrained"
 
-Prints two Markdown tables (BENCHMARKS.md §8.1): every cell with at least 20 trials in the first
-file, before (second file) -> after (first file): solved trials, median iterations, censored
+Prints two Markdown tables (BENCHMARKS.md §8.1, §8.3): every cell with at least `--min-trials`
+(20) trials in the first file, before (second file, the same trials) -> after (first file): solved trials, median iterations, censored
 median MuJoCo steps (an unsolved trial counts above every solved one), median plan actions and
-motion time; then slice-rrt:learned of the first file against the authors' recorded medians
+motion time, the solved column headed by `--labels BEFORE,AFTER` (default "0.6 s,0.9 s"); then slice-rrt:learned of the first file against the authors' recorded medians
 (scripts/paper_comparison.py) and against hybrid-rrt:simple. Exits 2 naming a file that is not
 a records file.
 """
+import argparse
 import json
 import statistics as st
 import sys
@@ -57,15 +59,17 @@ def half(x):
     return fmt(x, 1 if x is not None and x % 1 else 0)
 
 
-def main(after_path, before_path):
+def main(after_path, before_path, labels, min_trials):
     after, before = load(after_path), load(before_path)
     solved = lambda v: sum(r["solved"] for r in v)
-    print("| scene | configuration | solved, 0.6 s / 0.9 s | iterations | censored median steps | plan actions (naive) | motion s |")
+    print(f"| scene | configuration | solved, {labels[0]} / {labels[1]} | iterations | censored median steps | plan actions (naive) | motion s |")
     print("| :-- | :-- | --: | --: | --: | --: | --: |")
     for scene in AUTHORS:
         for c in CONFIGS:
-            a, b = before.get((scene, c), []), after.get((scene, c), [])
-            if len(b) < 20:
+            b = after.get((scene, c), [])
+            trials = {r["trial"] for r in b}
+            a = [r for r in before.get((scene, c), []) if r["trial"] in trials]
+            if len(b) < min_trials or not a:
                 continue
             pairs = [(fmt(median(a, "first_solution_iteration")), fmt(median(b, "first_solution_iteration"))),
                      (fmt(censored(a)), fmt(censored(b))),
@@ -107,7 +111,13 @@ def main(after_path, before_path):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3 or any(a.startswith("-") for a in sys.argv[1:]):
-        print("usage: " + __doc__.strip().splitlines()[2].strip(), file=sys.stderr)
-        sys.exit(2)
-    main(sys.argv[1], sys.argv[2])
+    ap = argparse.ArgumentParser(description="Two studies of the paper scenes side by side (BENCHMARKS.md §8.1).")
+    ap.add_argument("after", help="the records of the later study")
+    ap.add_argument("before", help="the records of the earlier study")
+    ap.add_argument("--labels", default="0.6 s,0.9 s", help="BEFORE,AFTER: the solved column's heading")
+    ap.add_argument("--min-trials", type=int, default=20, help="leave out cells with fewer trials in AFTER")
+    args = ap.parse_args()
+    labels = args.labels.split(",")
+    if len(labels) != 2 or not all(x.strip() for x in labels):
+        ap.error(f"--labels '{args.labels}': expected BEFORE,AFTER")
+    main(args.after, args.before, [x.strip() for x in labels], args.min_trials)

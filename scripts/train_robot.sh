@@ -25,10 +25,17 @@ scripts/setup.sh
 cargo build --release --locked --quiet
 mkdir -p data
 # The claw's models serve the paper authors' scenarios (scenes/paper/), whose slippery box
-# weighs 0.01 kg: its data reaches down to 8 g and a friction of 0.04.
+# weighs 0.01 kg: its data reaches down to 8 g and a friction of 0.04. Those scenes hold an
+# action up to 0.9 s (the authors' reach), so its pushes last up to 0.9 s too. Its MCMC chains
+# start with the claw's back to the push (yaw offset pi): the automatic choice, by the mean loss
+# at the start, picks the open claw (0) on this data; in the planner, pi needed fewer MuJoCo
+# steps on slalom, slalom_slippery, dual_slalom and abc, 0 on door and obstacle_wall
+# (BENCHMARKS.md §8.3).
 ranges=()
+training=()
 if [[ "$robot" == claw ]]; then
-    ranges=(--mass-range 0.008,1.0 --friction-range 0.04,1.0)
+    ranges=(--mass-range 0.008,1.0 --friction-range 0.04,1.0 --duration-range 0.05,0.9)
+    training=(--mcmc-yaw-offset pi)
 fi
 ./target/release/nudge datagen --robot "mjcf/robots/$robot.xml" --samples "$samples" --seed 1 "${ranges[@]}" --out "data/$name.npz"
-.venv/bin/python train/train.py --data "data/$name.npz" --out "models/$name" --seed 1 "${quick[@]}"
+.venv/bin/python train/train.py --data "data/$name.npz" --out "models/$name" --seed 1 "${training[@]}" "${quick[@]}"
