@@ -140,7 +140,7 @@ fn the_duration_range_bounds_every_push_and_is_recorded() {
     assert!(durations.iter().any(|d| *d > 0.8), "{durations:?}");
     let meta: serde_json::Value = serde_json::from_str(&arrays.iter().find(|a| a.name == "meta").unwrap().text().unwrap()).unwrap();
     assert_eq!(meta["ranges"]["duration"], serde_json::json!([0.7, 0.9]));
-    for bad in ["0.9,0.7", "0,0.5", "0.2"] {
+    for bad in ["0.9,0.7", "0,0.5", "0.2", "0.5,0.5"] {
         let o = Command::new(env!("CARGO_BIN_EXE_nudge"))
             .args(["datagen", "--robot", "mjcf/robots/gripper.xml", "--samples", "10", "--duration-range", bad, "--out"])
             .arg(dir.path().join("e.npz"))

@@ -178,6 +178,7 @@ class Export(unittest.TestCase):
         self.assertEqual(data.duration_range({"ranges": {"duration": [0.05, 0.9]}}), (0.05, 0.9))
         self.assertEqual(data.duration_range({}), (data.DURATION_MIN, data.DURATION_MAX))
         self.assertEqual(data.duration_range({"ranges": {"duration": [0.9, 0.05]}}), (data.DURATION_MIN, data.DURATION_MAX))
+        self.assertEqual(data.duration_range({"ranges": {"duration": [0.5, 0.5]}}), (data.DURATION_MIN, data.DURATION_MAX))
         pp = self.nets.init_policy(jax.random.PRNGKey(4), [16, 16], self.pp["norm"], (0.05, 0.9))
         a = np.asarray(self.nets.policy(pp, jnp.asarray(self.obs * 50)))
         self.assertTrue(np.all((a[:, 3] >= 0.05 - 1e-6) & (a[:, 3] <= 0.9 + 1e-6)))

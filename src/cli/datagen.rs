@@ -102,6 +102,10 @@ pub fn run(args: DatagenArgs) -> Result<Outcome, nudge::Error> {
     }
     if let Some(text) = &args.duration_range {
         ranges.duration = positive_range("--duration-range", text)?;
+        // The policy's duration head spans the range, so it must have a width.
+        if ranges.duration[0] == ranges.duration[1] {
+            return Err(nudge::Error::Usage(format!("--duration-range '{text}': expected LO,HI with 0 < LO < HI")));
+        }
     }
     let settings = DatagenSettings { robot, actuators: args.actuators.clone(), samples: args.samples, seed: args.seed, threads, chunk: args.chunk, ranges, shard: choice.shard };
     if choice.source != nudge::shard::ShardSource::Whole {

@@ -43,7 +43,7 @@ def duration_range(meta: dict) -> tuple[float, float]:
     """The push durations the data was drawn from, (lo, hi) s: the policy's duration head spans
     it. `meta.ranges.duration` when the file records it, else (DURATION_MIN, DURATION_MAX)."""
     d = (meta.get("ranges") or {}).get("duration") if isinstance(meta.get("ranges"), dict) else None
-    if isinstance(d, list) and len(d) == 2 and all(isinstance(v, (int, float)) for v in d) and 0 < d[0] <= d[1]:
+    if isinstance(d, list) and len(d) == 2 and all(isinstance(v, (int, float)) for v in d) and 0 < d[0] < d[1]:
         return float(d[0]), float(d[1])
     return DURATION_MIN, DURATION_MAX
 
