@@ -12,29 +12,15 @@ motion time, the solved column headed by `--labels BEFORE,AFTER` (default "0.6 s
 a records file.
 """
 import argparse
-import json
 import statistics as st
 import sys
-from collections import defaultdict
 
-AUTHORS = {"slalom": (258, 11), "slalom_slippery": (449, 13), "long_slalom": (550, 21), "dual_slalom": (1674, 32), "abc": (825, 29), "obstacle_wall": (364, 15), "door": (None, None)}
+import paper_comparison
+
+# The authors' recorded medians and the records reader are paper_comparison.py's.
+AUTHORS = {scene: (iterations, actions) for scene, (iterations, _, actions) in paper_comparison.AUTHORS.items()}
 CONFIGS = ("slice-rrt:learned", "slice-rrt:simple", "hybrid-rrt:simple")
 INF = float("inf")
-
-
-def load(path):
-    cells, n = defaultdict(list), 0
-    try:
-        with open(path) as f:
-            for n, line in enumerate(f, 1):
-                if line.strip():
-                    r = json.loads(line)
-                    if r.get("exit_reason") != "interrupted":
-                        cells[r["scene"], r["configuration"]].append(r)
-    except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
-        print(f"paper_before_after.py: {path}{f' line {n}' if n else ''}: not a records file ({e})", file=sys.stderr)
-        sys.exit(2)
-    return cells
 
 
 def censored(v):
@@ -60,7 +46,7 @@ def half(x):
 
 
 def main(after_path, before_path, labels, min_trials):
-    after, before = load(after_path), load(before_path)
+    after, before = paper_comparison.read(after_path), paper_comparison.read(before_path)
     solved = lambda v: sum(r["solved"] for r in v)
     print(f"| scene | configuration | solved, {labels[0]} / {labels[1]} | iterations | censored median steps | plan actions (naive) | motion s |")
     print("| :-- | :-- | --: | --: | --: | --: | --: |")

@@ -10,6 +10,7 @@ towards success; the number of runs behind them is not recorded. nudge's figures
 trials: success within the budget, and medians over the solved trials.
 """
 import json
+import os
 import statistics
 import sys
 from collections import defaultdict
@@ -50,7 +51,7 @@ def read(path):
                         cells[(r["scene"], r["configuration"])].append(r)
     except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
         where = f" line {n}" if n else ""
-        print(f"paper_comparison.py: {path}{where}: not a records file ({e})", file=sys.stderr)
+        print(f"{os.path.basename(sys.argv[0])}: {path}{where}: not a records file ({e})", file=sys.stderr)
         sys.exit(2)
     return cells
 
