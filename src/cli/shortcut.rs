@@ -132,13 +132,14 @@ pub fn run(args: ShortcutArgs) -> Result<Outcome, nudge::Error> {
     if !args.quiet {
         let s = &result.stats;
         eprintln!(
-            "plan: {} actions, {:.1} s of motion (was {} actions, {:.1} s; shortcutting took {} of {} MuJoCo steps{})",
+            "plan: {} actions, {:.1} s of motion (was {} actions, {:.1} s; shortcutting took {} of {} MuJoCo steps{}{})",
             s.plan_actions,
             s.plan_duration,
             s.plan_actions_before_shortcut,
             s.plan_duration_before_shortcut,
             s.shortcut.mj_steps,
             s.shortcut.budget_steps,
+            if s.shortcut.budget_propagations > 0 { format!(", {} of {} propagations", s.shortcut.propagations, s.shortcut.budget_propagations) } else { String::new() },
             if s.shortcut.wall_cap_hit { "; the shortcut_time_s safety cap ended it, so this plan depends on the machine" } else { "" },
         );
         eprintln!("wrote {}", args.out.display());

@@ -75,9 +75,17 @@ pub struct Explorer<'a> {
     pub limits: ActionLimits,
     pub rng: ChaCha8Rng,
     pub stats: Stats,
-    /// While set, no propagation starts that could end past this step counter value (its push
-    /// and the longest settling): shortcutting's budget, kept to the step.
-    pub propagation_cap: Option<u64>,
+    /// While set, no propagation starts that could end past its step counter value (its push
+    /// and the longest settling) or past its propagation count: shortcutting's budget, kept to
+    /// the step and to the propagation.
+    pub propagation_cap: Option<PropagationCap>,
+}
+
+/// Counter values that no propagation may pass (see [`Explorer::propagation_cap`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PropagationCap {
+    pub mj_steps: u64,
+    pub propagations: u64,
 }
 
 /// What one iteration found: the node it extends and the actions it propagated from there,
@@ -325,7 +333,8 @@ impl<'a> Explorer<'a> {
         let action = Action::from_duration(command.ctrl, command.duration, self.timestep());
         if let Some(cap) = self.propagation_cap {
             let most = action.push_steps as u64 + self.sim.settle_limit() as u64;
-            if self.sim.counters().mj_steps.saturating_add(most) > cap {
+            let counters = self.sim.counters();
+            if counters.mj_steps.saturating_add(most) > cap.mj_steps || counters.propagations >= cap.propagations {
                 return None;
             }
         }

@@ -88,6 +88,10 @@ pub struct PlannerParams {
     /// every machine, so the same seed gives the same plan.
     pub shortcut_step_ratio: f64,
     pub shortcut_max_steps: u64,
+    /// Shortcutting's budget of propagations (actions simulated, accepted or not), 0 = none.
+    /// With it, shortcutting stops at whichever of this and the step budget binds first: a
+    /// budget counted the way the paper authors' propagator ran, whatever each action costs.
+    pub shortcut_propagations: u64,
     /// The naive shortcutter's most candidates per pass.
     pub shortcut_attempts: u32,
     /// Two states of a plan count as the same for the rest of it when the robot and every
@@ -140,6 +144,7 @@ impl Default for PlannerParams {
             plan_cost: super::shortcut::PlanCost::Time,
             shortcut_step_ratio: 1.0,
             shortcut_max_steps: 5_000_000,
+            shortcut_propagations: 0,
             shortcut_attempts: 100,
             shortcut_tolerance: 0.05,
             shortcut_yaw_tolerance: 0.3,
@@ -208,6 +213,9 @@ impl PlannerParams {
         if self.selection_proposals == 0 || self.selection_proposals > 1024 {
             return Err(format!("selection_proposals must be in 1..=1024, got {}", self.selection_proposals));
         }
+        if self.shortcut_propagations > 10_000_000 {
+            return Err(format!("shortcut_propagations must be in [0, 10000000] (0 = none), got {}", self.shortcut_propagations));
+        }
         if self.shortcut_step_ratio > 100.0 {
             return Err(format!("shortcut_step_ratio must be in [0, 100], got {}", self.shortcut_step_ratio));
         }
@@ -247,5 +255,8 @@ mod tests {
         assert!(toml::from_str::<PlannerParams>("gaol_bias = 0.2\n").is_err());
         assert!(toml::from_str::<PlannerParams>("goal_bias = 1.5\n").unwrap().validate().is_err());
         assert!(toml::from_str::<PlannerParams>("min_duration = 0.7\n").unwrap().validate().is_err());
+        assert!(toml::from_str::<PlannerParams>("shortcut_propagations = 1240\n").unwrap().validate().is_ok());
+        let e = toml::from_str::<PlannerParams>("shortcut_propagations = 20000000\n").unwrap().validate().unwrap_err();
+        assert!(e.contains("shortcut_propagations"), "{e}");
     }
 }

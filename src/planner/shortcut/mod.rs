@@ -95,13 +95,15 @@ pub fn is_improvement(candidate: &[EdgeStep], current: &[EdgeStep], cost: PlanCo
     }
 }
 
-/// A budget of MuJoCo steps (the step counter's value at which to stop), plus the wall-clock
-/// safety cap that only binds when something is wrong (it makes results machine dependent,
-/// so a plan's stats record when it bit). While shortcutting runs, the search's
-/// `propagation_cap` holds the budget too, so that no propagation can end past it: the budget
-/// is never exceeded, by any step.
+/// A budget of MuJoCo steps (the step counter's value at which to stop) and, when the
+/// parameters set `shortcut_propagations`, of propagations too, plus the wall-clock safety cap
+/// that only binds when something is wrong (it makes results machine dependent, so a plan's
+/// stats record when it bit). While shortcutting runs, the search's `propagation_cap` holds the
+/// step budget too, so that no propagation can end past it: the budget is never exceeded, by
+/// any step or any propagation.
 pub struct Budget {
     until_steps: u64,
+    until_propagations: u64,
     deadline: Option<Instant>,
     pub wall_cap_hit: bool,
 }
@@ -110,21 +112,28 @@ impl Budget {
     pub fn new(search: &Search, steps: u64, wall_cap_s: f64) -> Budget {
         // A cap too large for the clock is no cap.
         let deadline = if wall_cap_s > 0.0 { std::time::Duration::try_from_secs_f64(wall_cap_s).ok().and_then(|d| Instant::now().checked_add(d)) } else { None };
-        Budget { until_steps: search.sim.counters().mj_steps.saturating_add(steps), deadline, wall_cap_hit: false }
+        let counters = search.sim.counters();
+        let until_propagations = match search.params.shortcut_propagations {
+            0 => u64::MAX,
+            n => counters.propagations.saturating_add(n),
+        };
+        Budget { until_steps: counters.mj_steps.saturating_add(steps), until_propagations, deadline, wall_cap_hit: false }
     }
 
     /// A budget of `fraction` of what is left of this one (same wall-clock cap): a shortcutter
     /// that could spend it all on candidates leaves the rest to the others.
     pub fn share(&self, search: &Search, fraction: f64) -> Budget {
-        let left = self.until_steps.saturating_sub(search.sim.counters().mj_steps);
-        Budget { until_steps: search.sim.counters().mj_steps + (left as f64 * fraction) as u64, deadline: self.deadline, wall_cap_hit: false }
+        let counters = search.sim.counters();
+        let part = |until: u64, now: u64| if until == u64::MAX { u64::MAX } else { now + (until.saturating_sub(now) as f64 * fraction) as u64 };
+        Budget { until_steps: part(self.until_steps, counters.mj_steps), until_propagations: part(self.until_propagations, counters.propagations), deadline: self.deadline, wall_cap_hit: false }
     }
 
     /// Whether no more may be spent: fewer steps left than the longest action can take (its
-    /// longest push and settling), Ctrl-C, or the wall-clock cap.
+    /// longest push and settling), no propagation left, Ctrl-C, or the wall-clock cap.
     pub fn exhausted(&mut self, search: &Search) -> bool {
         let most = search.limits.duration[1] / search.timestep() + search.sim.settle_limit() as f64;
-        if search.sim.counters().mj_steps as f64 + most > self.until_steps as f64 || search.interrupted() {
+        let counters = search.sim.counters();
+        if counters.mj_steps as f64 + most > self.until_steps as f64 || counters.propagations >= self.until_propagations || search.interrupted() {
             return true;
         }
         if self.deadline.is_some_and(|d| Instant::now() >= d) {
@@ -264,8 +273,10 @@ pub(crate) fn correct_line(search: &mut Search, chain: &mut Vec<EdgeStep>, to: &
 /// What shortcutting did (a plan's `stats`).
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct ShortcutStats {
-    /// The MuJoCo step budget it was given, and what it spent.
+    /// The MuJoCo step budget it was given, its propagation budget (0: none), and what it
+    /// spent.
     pub budget_steps: u64,
+    pub budget_propagations: u64,
     pub mj_steps: u64,
     pub propagations: u64,
     /// Candidates tried and accepted, per shortcutter (in the order they ran).
@@ -294,7 +305,8 @@ pub fn shortcut_with(search: &mut Search, passes: &[Shortcutter], start: &RestSt
     let props0 = search.sim.counters().propagations;
     let mut budget = Budget::new(search, budget_steps, search.params.shortcut_time_s);
     stats.budget_steps += budget_steps;
-    search.propagation_cap = Some(budget.until_steps);
+    stats.budget_propagations += search.params.shortcut_propagations;
+    search.propagation_cap = Some(crate::planner::context::PropagationCap { mj_steps: budget.until_steps, propagations: budget.until_propagations });
     const MAX_ROUNDS: usize = 4;
     const MAX_REPEATS: usize = 8;
     for _round in 0..MAX_ROUNDS {
@@ -489,6 +501,37 @@ mod properties {
             }
         }
         assert!(checked >= 10, "only {checked} random plans kept the goal");
+    }
+
+    #[test]
+    fn a_propagation_budget_binds_and_is_never_exceeded() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let loaded = crate::open_scene(&root.join("scenes/slalom.xml"), &Default::default()).unwrap();
+        let mut spent = Vec::new();
+        for cap in [0u64, 25] {
+            let mut sim = MujocoPropagator::new(&loaded, Default::default());
+            let mut generator = SimpleGenerator::new(loaded.scene.robot.push_face);
+            let mut policy = SimplePolicy;
+            let params = PlannerParams { iterations: 3000, time_limit_s: 0.0, shortcut_time_s: 0.0, shortcut_propagations: cap, ..Default::default() };
+            let stop = AtomicBool::new(false);
+            let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
+            let mut search = Search::new(&loaded.scene, &mut sim, guidance, &params, 1, &stop);
+            crate::planner::search_loop(crate::planner::Algorithm::SliceRrt, &mut search, &mut Silent);
+            let start = search.tree.nodes[0].state.clone();
+            let (solved, node) = search.result_node();
+            assert!(solved);
+            let found = search.tree.path_to(node);
+            let mut stats = ShortcutStats::default();
+            let passes = Shortcutter::parse_list("naive,steer").unwrap();
+            let output = shortcut_with(&mut search, &passes, &start, found.clone(), 10_000_000, &mut stats, &mut Silent);
+            assert_eq!(stats.budget_propagations, cap);
+            assert!(output.len() <= found.len());
+            assert!(replays_exactly(&mut search, &start, &output), "cap {cap}: the goal is lost");
+            spent.push(stats.propagations);
+        }
+        // Unbounded, shortcutting spends more than 25 propagations on this plan; bounded, it
+        // spends at most 25.
+        assert!(spent[0] > 25 && spent[1] <= 25, "propagations spent without and with the cap: {spent:?}");
     }
 
     #[test]
