@@ -13,8 +13,9 @@
 //!   is refused ([`RecordIoError::NonFinite`]) rather than silently written as `null`.
 //!
 //! [`merge`] combines record files: duplicates of a (scene, configuration, trial) key are fine
-//! when identical, an error when they differ — except that a finished trial supersedes an
-//! `interrupted` record of the same key (the trial was re-run after a Ctrl-C).
+//! when identical, an error when two finished ones differ. A finished trial supersedes an
+//! `interrupted` record of the same key (the trial was re-run after a Ctrl-C), and of two
+//! interrupted records the later is kept.
 
 use super::record::{ExitReason, TrialRecord};
 use std::collections::BTreeMap;
@@ -394,8 +395,9 @@ pub fn differing_fields(a: &TrialRecord, b: &TrialRecord) -> Vec<&'static str> {
 /// records): de-duplicated by (scene, configuration, trial) and sorted by that key.
 ///
 /// # Errors
-/// [`RecordIoError::Conflict`] naming the key and both places when two records of a key differ
-/// (unless exactly one of them is `interrupted`: the finished one is kept).
+/// [`RecordIoError::Conflict`] naming the key and both places when two finished records of a
+/// key differ. An `interrupted` record yields to a finished one, and of two interrupted ones
+/// the later is kept (a trial stopped twice before `--resume` finished it).
 pub fn merge_located(sources: Vec<(PathBuf, Located)>) -> Result<Vec<TrialRecord>, RecordIoError> {
     let mut by_key: BTreeMap<TrialKey, (PathBuf, usize, TrialRecord)> = BTreeMap::new();
     for (path, records) in sources {
@@ -415,7 +417,10 @@ pub fn merge_located(sources: Vec<(PathBuf, Located)>) -> Result<Vec<TrialRecord
                             (*p0, *l0, *r0) = (path.clone(), line, r);
                         }
                         (false, true) => {}
-                        _ => {
+                        (true, true) => {
+                            (*p0, *l0, *r0) = (path.clone(), line, r);
+                        }
+                        (false, false) => {
                             return Err(RecordIoError::Conflict(Box::new(RecordConflict {
                                 fields: differing_fields(r0, &r).join(", "),
                                 scene: k.0,
@@ -706,7 +711,15 @@ pub(crate) mod tests {
         let cut = TrialRecord { exit_reason: ExitReason::Interrupted, solved: false, first_solution_iteration: None, first_solution_time_s: None, iterations: 5, ..done.clone() };
         assert_eq!(merge_records([cut.clone(), done.clone()]).unwrap(), std::slice::from_ref(&done));
         assert_eq!(merge_records([done.clone(), cut.clone()]).unwrap(), std::slice::from_ref(&done));
+        // A trial stopped twice, then finished: the finished record, whatever the order; two
+        // interrupted ones alone give the later.
         let cut2 = TrialRecord { iterations: 6, ..cut.clone() };
-        assert!(merge_records([cut, cut2]).is_err());
+        assert_eq!(merge_records([cut.clone(), cut2.clone()]).unwrap(), std::slice::from_ref(&cut2));
+        for order in [[cut.clone(), cut2.clone(), done.clone()], [cut.clone(), done.clone(), cut2.clone()], [done.clone(), cut2.clone(), cut.clone()]] {
+            assert_eq!(merge_records(order).unwrap(), std::slice::from_ref(&done));
+        }
+        // Two finished records that differ still conflict.
+        let other = TrialRecord { iterations: 7, ..done.clone() };
+        assert!(merge_records([done, other]).is_err());
     }
 }

@@ -98,9 +98,9 @@ pub fn is_improvement(candidate: &[EdgeStep], current: &[EdgeStep], cost: PlanCo
 /// A budget of MuJoCo steps (the step counter's value at which to stop) and, when the
 /// parameters set `shortcut_propagations`, of propagations too, plus the wall-clock safety cap
 /// that only binds when something is wrong (it makes results machine dependent, so a plan's
-/// stats record when it bit). While shortcutting runs, the search's `propagation_cap` holds the
-/// step budget too, so that no propagation can end past it: the budget is never exceeded, by
-/// any step or any propagation.
+/// stats record when it bit). While shortcutting runs, the search's `propagation_cap` holds
+/// both budgets too, so that no propagation can end past the steps or start past the count:
+/// neither is ever exceeded, by any step or any propagation.
 pub struct Budget {
     until_steps: u64,
     until_propagations: u64,
