@@ -413,13 +413,11 @@ pub fn merge_located(sources: Vec<(PathBuf, Located)>) -> Result<Vec<TrialRecord
                     }
                     let interrupted = |x: &TrialRecord| x.exit_reason == ExitReason::Interrupted;
                     match (interrupted(r0), interrupted(&r)) {
-                        (true, false) => {
+                        // An interrupted record gives way to any later one.
+                        (true, _) => {
                             (*p0, *l0, *r0) = (path.clone(), line, r);
                         }
                         (false, true) => {}
-                        (true, true) => {
-                            (*p0, *l0, *r0) = (path.clone(), line, r);
-                        }
                         (false, false) => {
                             return Err(RecordIoError::Conflict(Box::new(RecordConflict {
                                 fields: differing_fields(r0, &r).join(", "),

@@ -124,7 +124,8 @@ impl Budget {
     /// that could spend it all on candidates leaves the rest to the others.
     pub fn share(&self, search: &Search, fraction: f64) -> Budget {
         let counters = search.sim.counters();
-        let part = |until: u64, now: u64| if until == u64::MAX { u64::MAX } else { now + (until.saturating_sub(now) as f64 * fraction) as u64 };
+        // Saturating: an unset propagation budget (u64::MAX) stays out of reach.
+        let part = |until: u64, now: u64| now.saturating_add((until.saturating_sub(now) as f64 * fraction) as u64);
         Budget { until_steps: part(self.until_steps, counters.mj_steps), until_propagations: part(self.until_propagations, counters.propagations), deadline: self.deadline, wall_cap_hit: false }
     }
 
