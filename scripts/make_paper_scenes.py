@@ -104,7 +104,10 @@ SCENARIOS = {
 # duration (at most 0.6 s) is the plateau of a ramped velocity (RampVelocityControl: ramps of
 # v / a each side, 0.3 s at 0.6 m/s and 2 m/s^2), so one action reaches 0.6 * (0.6 + 0.3) =
 # 0.54 m; nudge holds its velocity (guide part 2), and reaches as far in 0.9 s.
-PARAMS = "p_rand=0.001 max_duration=0.9 shortcutters=naive"
+# After a goal sample the authors' code moves a target drawn uniformly (sampleTargetObjectIndex);
+# nudge draws it from the targets not yet in their goal (goal_sample_target=unsolved, the same
+# on one-target scenes), which needed fewer iterations on abc and obstacle_wall (BENCHMARKS §8.6).
+PARAMS = "p_rand=0.001 max_duration=0.9 shortcutters=naive goal_sample_target=unsolved"
 OBJECT_HALF_HEIGHT = 0.03
 WALL_HALF_HEIGHT = 0.05
 COLOURS = ["0.2 0.7 0.3 1", "0.9 0.6 0.1 1", "0.6 0.3 0.8 1", "0.1 0.6 0.8 1", "0.8 0.8 0.2 1", "0.5 0.5 0.5 1"]
@@ -186,7 +189,7 @@ def scene_xml(name, s):
      scripts/make_paper_scenes.py (edit that, not this file). Robot: the authors' claw,
      mjcf/robots/claw.xml, starting at their ({num(rx)}, {num(ry)}, {num(ryaw)}), nudge yaw + pi/2.
      Contact rule: {rule}.
-     Planner settings: the authors' ({PARAMS}); a config file or
+     Planner settings, the authors' but for goal_sample_target (scenes/README.md): {PARAMS}; a config file or
      a param flag overrides them. nudge scene v1 (README "Scene conventions"); scenes/README.md,
      "The paper's scenarios", lists every value beside the authors'. -->
 <mujoco model="paper_{name}">

@@ -141,8 +141,8 @@ fn paper_scenes_carry_the_authors_contact_rule_and_planner_settings() {
         let allowed = want["planner"]["collision_policy"]["static_collisions_allowed"].as_bool().unwrap();
         assert_eq!(got["object_obstacle_contact"].as_bool().unwrap(), allowed, "{ours}: object-obstacle contact");
         let items: Vec<&str> = got["planner_defaults"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
-        assert_eq!(items.len(), 3, "{ours}: nudge_params {items:?}");
-        assert_eq!((items[0], items[2]), ("p_rand=0.001", "shortcutters=naive"), "{ours}: nudge_params {items:?}");
+        assert_eq!(items.len(), 4, "{ours}: nudge_params {items:?}");
+        assert_eq!((items[0], items[2], items[3]), ("p_rand=0.001", "shortcutters=naive", "goal_sample_target=unsolved"), "{ours}: nudge_params {items:?}");
         // The authors' duration is a ramped velocity's plateau: their longest straight action
         // (top speed along x) reaches v (plateau + v / a), which a held velocity covers in
         // plateau + v / a.

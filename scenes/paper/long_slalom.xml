@@ -3,7 +3,7 @@
      scripts/make_paper_scenes.py (edit that, not this file). Robot: the authors' claw,
      mjcf/robots/claw.xml, starting at their (-0.7, 0, 0), nudge yaw + pi/2.
      Contact rule: an action is invalid when the robot or any object touches a static obstacle (the authors' static_collisions_allowed: false).
-     Planner settings: the authors' (p_rand=0.001 max_duration=0.9 shortcutters=naive); a config file or
+     Planner settings, the authors' but for goal_sample_target (scenes/README.md): p_rand=0.001 max_duration=0.9 shortcutters=naive goal_sample_target=unsolved; a config file or
      a param flag overrides them. nudge scene v1 (README "Scene conventions"); scenes/README.md,
      "The paper's scenarios", lists every value beside the authors'. -->
 <mujoco model="paper_long_slalom">
@@ -11,7 +11,7 @@
   <include file="../../mjcf/robots/claw.xml"/>
   <custom>
     <numeric name="nudge_object_obstacle_contact" data="0"/>
-    <text name="nudge_params" data="p_rand=0.001 max_duration=0.9 shortcutters=naive"/>
+    <text name="nudge_params" data="p_rand=0.001 max_duration=0.9 shortcutters=naive goal_sample_target=unsolved"/>
   </custom>
   <worldbody>
     <light pos="0.6 0.2 3" dir="0 0 -1" directional="true"/>

@@ -379,9 +379,14 @@ impl<'a> Explorer<'a> {
     /// SAMPLESLICE: an object arrangement; with probability goal_bias every target lies in
     /// its goal, else every object is uniform over the workspace (yaw uniform).
     pub fn sample_arrangement(&mut self) -> Vec<Pose2> {
+        self.sample_slice().0
+    }
+
+    /// SAMPLESLICE, and whether the goal bias drew it (every target in its goal).
+    pub fn sample_slice(&mut self) -> (Vec<Pose2>, bool) {
         let goal = self.rng.gen_bool(self.params.goal_bias);
         let scene = self.scene.clone();
-        scene
+        let arrangement = scene
             .objects
             .iter()
             .map(|o| {
@@ -392,7 +397,22 @@ impl<'a> Explorer<'a> {
                 let p = region.sample(self.rng.gen(), self.rng.gen());
                 Pose2::new(p[0], p[1], self.rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI))
             })
-            .collect()
+            .collect();
+        (arrangement, goal)
+    }
+
+    /// A target drawn uniformly, after a goal sample under `goal_sample_target` `any` (all
+    /// targets, the authors' `sampleTargetObjectIndex`) or `unsolved` (those not in their goal in
+    /// `arrangement`, all of them if none is). `None` without targets.
+    pub fn goal_target(&mut self, arrangement: &[Pose2], unsolved_only: bool) -> Option<usize> {
+        let targets = if unsolved_only { self.unsolved_targets(arrangement) } else { self.scene.targets().map(|(i, _)| i).collect() };
+        (!targets.is_empty()).then(|| targets[self.rng.gen_range(0..targets.len())])
+    }
+
+    /// The targets outside their goal in `arrangement`, or every target if none is.
+    fn unsolved_targets(&self, arrangement: &[Pose2]) -> Vec<usize> {
+        let outside: Vec<usize> = self.scene.targets().filter(|(i, o)| o.goal.is_some_and(|g| !g.contains(arrangement[*i].x, arrangement[*i].y))).map(|(i, _)| i).collect();
+        if outside.is_empty() { self.scene.targets().map(|(i, _)| i).collect() } else { outside }
     }
 
     /// RANDOMCHOICE over {robot} and the objects, with robot and target biases:
@@ -400,9 +420,7 @@ impl<'a> Explorer<'a> {
     /// are not yet in their goal in `arrangement` (all targets when every one is).
     pub fn choose_target(&mut self, arrangement: &[Pose2]) -> Option<usize> {
         let u: f64 = self.rng.gen();
-        let scene = self.scene.clone();
-        let outside: Vec<usize> = scene.targets().filter(|(i, o)| o.goal.is_some_and(|g| !g.contains(arrangement[*i].x, arrangement[*i].y))).map(|(i, _)| i).collect();
-        let targets: Vec<usize> = if outside.is_empty() { scene.targets().map(|(i, _)| i).collect() } else { outside };
+        let targets = self.unsolved_targets(arrangement);
         if u < self.params.robot_bias {
             return None;
         }

@@ -4,7 +4,7 @@
 //! it solves, its plan re-propagates to the same rest states, and the same seed gives the same
 //! plan.
 
-use super::{plan, Algorithm, Guidance, PlanResult, PlannerParams, Silent};
+use super::{plan, Algorithm, GoalSampleTarget, Guidance, PlanResult, PlannerParams, Silent};
 use crate::geometry::Pose2;
 use crate::guidance::simple::{SimpleGenerator, SimplePolicy};
 use crate::physics::{Action, InvalidAction, Propagation, Propagator, RestState, StepCounters};
@@ -162,4 +162,39 @@ fn a_plan_says_what_moved_the_box_on_its_way() {
     }
     assert!(moved > 0, "the box had to move to reach its goal");
     assert_eq!(moves.transfers + moves.transits + moves.random, moved, "{moves:?}");
+}
+
+#[test]
+fn a_goal_sample_moves_a_target_unless_goal_sample_target_is_choice() {
+    // RANDOMCHOICE always picks the robot here, so only a goal sample under `any` or `unsolved`
+    // can ask the generator for a manipulation state of the box.
+    let base = PlannerParams { iterations: 30, time_limit_s: 0.0, shortcutters: "none".into(), goal_bias: 1.0, robot_bias: 1.0, target_bias: 0.0, p_rand: 0.0, ..Default::default() };
+    let algorithm1 = run_toy(3, &base);
+    assert_eq!(algorithm1.stats.generator_queries, 0, "RANDOMCHOICE chose the robot every time");
+    for rule in [GoalSampleTarget::Any, GoalSampleTarget::Unsolved] {
+        let moved = run_toy(3, &PlannerParams { goal_sample_target: rule, ..base.clone() });
+        assert_eq!(moved.stats.generator_queries, moved.stats.iterations, "{rule:?}: every goal sample moves the box");
+    }
+}
+
+#[test]
+fn unsolved_moves_only_the_targets_not_yet_in_their_goal() {
+    // A second target already in its goal: `any` draws it too, `unsolved` never does.
+    let mut scene = (*toy_scene()).clone();
+    let mut placed = scene.objects[0].clone();
+    placed.name = "placed".into();
+    placed.goal = Some(Region::Disc { center: [0.0, 0.4], radius: 0.1 });
+    scene.objects.push(placed);
+    let scene = Arc::new(scene);
+    let arrangement = [Pose2::new(0.4, 0.0, 0.0), Pose2::new(0.0, 0.4, 0.0)];
+    let mut sim = Bulldozer { scene: scene.clone(), counters: StepCounters::default() };
+    let (mut generator, mut policy) = (SimpleGenerator::new(scene.robot.push_face), SimplePolicy);
+    let params = PlannerParams::default();
+    let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
+    let mut ex = super::Explorer::new(&scene, &mut sim, guidance, &params, 5);
+    let draws = |ex: &mut super::Explorer, unsolved: bool| (0..200).map(|_| ex.goal_target(&arrangement, unsolved).unwrap()).collect::<std::collections::BTreeSet<usize>>();
+    assert_eq!(draws(&mut ex, true), [0].into(), "only the box is outside its goal");
+    assert_eq!(draws(&mut ex, false), [0, 1].into(), "any target");
+    let both_placed = [Pose2::new(0.8, 0.1, 0.0), Pose2::new(0.0, 0.4, 0.0)];
+    assert!(ex.goal_target(&both_placed, true).is_some(), "every target in its goal: any of them");
 }

@@ -14,7 +14,7 @@ mod slice_rrt;
 pub mod tree;
 
 pub use context::{steer, Explorer, Guidance, Progress, Search, Silent, StopReason};
-pub use params::{Algorithm, PlannerParams};
+pub use params::{Algorithm, GoalSampleTarget, PlannerParams};
 
 use crate::physics::Propagator;
 use crate::scene::Scene;

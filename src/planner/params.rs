@@ -37,6 +37,18 @@ impl std::str::FromStr for Algorithm {
     }
 }
 
+/// slice-rrt's choice of t after a goal sample (every target in its goal in the desired slice).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GoalSampleTarget {
+    /// Algorithm 1 as printed: RANDOMCHOICE with the robot and target biases, as after any sample.
+    Choice,
+    /// The authors' code (`sampleTargetObjectIndex`): a target drawn uniformly, in its goal or not.
+    Any,
+    /// A target drawn uniformly from those not yet in their goal in the slice being extended.
+    Unsolved,
+}
+
 /// Every planner parameter. Unknown keys in a config file are errors.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -54,6 +66,8 @@ pub struct PlannerParams {
     pub target_bias: f64,
     /// Probability that t is the robot (beyond the uniform choice).
     pub robot_bias: f64,
+    /// slice-rrt: what to move when SampleSlice put every target in its goal.
+    pub goal_sample_target: GoalSampleTarget,
     /// p_rand: probability of a uniformly random control instead of steer + policy.
     pub p_rand: f64,
     /// Shortest and longest action, seconds.
@@ -129,6 +143,7 @@ impl Default for PlannerParams {
             goal_bias: 0.1,
             target_bias: 0.1,
             robot_bias: 0.1,
+            goal_sample_target: GoalSampleTarget::Choice,
             p_rand: 0.1,
             min_duration: 0.05,
             max_duration: 0.6,

@@ -1,6 +1,7 @@
 //! Algorithm 1: the slice-based rearrangement RRT, step for step.
 
 use super::context::{Explorer, Extension, Read};
+use super::params::GoalSampleTarget;
 use super::tree::Tree;
 use crate::geometry::Pose2;
 use crate::physics::RestState;
@@ -29,14 +30,20 @@ pub fn explore(ex: &mut Explorer, tree: &Tree) -> Extension {
 pub fn choose(ex: &mut Explorer, tree: &Tree) -> Choice {
     let (nodes, slices) = (tree.nodes.len(), tree.slices.len());
     // 5-6: a target slice s^d and the closest explored slice s^a.
-    let desired = ex.sample_arrangement();
+    let (desired, goal_sample) = ex.sample_slice();
     let t0 = std::time::Instant::now();
     let slice = tree.nearest_slice(&desired);
     ex.stats.tree_time_s += t0.elapsed().as_secs_f64();
     let representative = &tree.nodes[tree.slices[slice].nodes[0]].state;
 
-    // 7-11: what to move, and the robot state to go to.
-    let target = ex.choose_target(&representative.objects);
+    // 7-11: what to move, and the robot state to go to. Algorithm 1 as printed makes its
+    // RANDOMCHOICE whatever the sample; after a goal sample the authors' code moves a target.
+    let target = match (goal_sample, ex.params.goal_sample_target) {
+        (true, GoalSampleTarget::Any) => ex.goal_target(&representative.objects, false),
+        (true, GoalSampleTarget::Unsolved) => ex.goal_target(&representative.objects, true),
+        _ => None,
+    }
+    .or_else(|| ex.choose_target(&representative.objects));
     let robot_goal = match target {
         None => ex.uniform_robot_pose(),
         Some(t) => ex.generate(representative, t, &desired[t]),
