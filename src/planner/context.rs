@@ -2,7 +2,7 @@
 //! extension step (EXTENDSTEP), STEER, random controls, slice sampling and statistics.
 
 use super::tree::{EdgeStep, Tree};
-use super::{PlannerParams, Stats};
+use super::{GoalSampleTarget, PlannerParams, Stats};
 use crate::geometry::{wrap_angle, Pose2};
 use crate::guidance::{ActionLimits, Command, Generator, ObjectQuery, Policy};
 use crate::physics::{Action, Contact, Propagator, RestState};
@@ -401,11 +401,16 @@ impl<'a> Explorer<'a> {
         (arrangement, goal)
     }
 
-    /// A target drawn uniformly, after a goal sample under `goal_sample_target` `any` (all
-    /// targets, the authors' `sampleTargetObjectIndex`) or `unsolved` (those not in their goal in
-    /// `arrangement`, all of them if none is). `None` without targets.
-    pub fn goal_target(&mut self, arrangement: &[Pose2], unsolved_only: bool) -> Option<usize> {
-        let targets = if unsolved_only { self.unsolved_targets(arrangement) } else { self.scene.targets().map(|(i, _)| i).collect() };
+    /// What a goal sample moves under `rule`: for `any` a target drawn uniformly (the authors'
+    /// `sampleTargetObjectIndex`), for `unsolved` one of those not in their goal in
+    /// `arrangement` (all of them if none is). `None` for `choice`, or without targets: then
+    /// RANDOMCHOICE decides. `choice` draws nothing, so its plans are Algorithm 1's.
+    pub fn goal_target(&mut self, arrangement: &[Pose2], rule: GoalSampleTarget) -> Option<usize> {
+        let targets = match rule {
+            GoalSampleTarget::Choice => return None,
+            GoalSampleTarget::Any => self.scene.targets().map(|(i, _)| i).collect(),
+            GoalSampleTarget::Unsolved => self.unsolved_targets(arrangement),
+        };
         (!targets.is_empty()).then(|| targets[self.rng.gen_range(0..targets.len())])
     }
 

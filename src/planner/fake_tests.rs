@@ -192,9 +192,9 @@ fn unsolved_moves_only_the_targets_not_yet_in_their_goal() {
     let params = PlannerParams::default();
     let guidance = Guidance { name: "simple".into(), generator: &mut generator, policy: &mut policy };
     let mut ex = super::Explorer::new(&scene, &mut sim, guidance, &params, 5);
-    let draws = |ex: &mut super::Explorer, unsolved: bool| (0..200).map(|_| ex.goal_target(&arrangement, unsolved).unwrap()).collect::<std::collections::BTreeSet<usize>>();
-    assert_eq!(draws(&mut ex, true), [0].into(), "only the box is outside its goal");
-    assert_eq!(draws(&mut ex, false), [0, 1].into(), "any target");
+    let draws = |ex: &mut super::Explorer, rule| (0..200).map(|_| ex.goal_target(&arrangement, rule).unwrap()).collect::<std::collections::BTreeSet<usize>>();
+    assert_eq!(draws(&mut ex, GoalSampleTarget::Unsolved), [0].into(), "only the box is outside its goal");
+    assert_eq!(draws(&mut ex, GoalSampleTarget::Any), [0, 1].into(), "any target");
     let both_placed = [Pose2::new(0.8, 0.1, 0.0), Pose2::new(0.0, 0.4, 0.0)];
-    assert!(ex.goal_target(&both_placed, true).is_some(), "every target in its goal: any of them");
+    assert!(ex.goal_target(&both_placed, GoalSampleTarget::Unsolved).is_some(), "every target in its goal: any of them");
 }

@@ -1,7 +1,6 @@
 //! Algorithm 1: the slice-based rearrangement RRT, step for step.
 
 use super::context::{Explorer, Extension, Read};
-use super::params::GoalSampleTarget;
 use super::tree::Tree;
 use crate::geometry::Pose2;
 use crate::physics::RestState;
@@ -38,12 +37,8 @@ pub fn choose(ex: &mut Explorer, tree: &Tree) -> Choice {
 
     // 7-11: what to move, and the robot state to go to. Algorithm 1 as printed makes its
     // RANDOMCHOICE whatever the sample; after a goal sample the authors' code moves a target.
-    let target = match (goal_sample, ex.params.goal_sample_target) {
-        (true, GoalSampleTarget::Any) => ex.goal_target(&representative.objects, false),
-        (true, GoalSampleTarget::Unsolved) => ex.goal_target(&representative.objects, true),
-        _ => None,
-    }
-    .or_else(|| ex.choose_target(&representative.objects));
+    let moved_by_goal = if goal_sample { ex.goal_target(&representative.objects, ex.params.goal_sample_target) } else { None };
+    let target = moved_by_goal.or_else(|| ex.choose_target(&representative.objects));
     let robot_goal = match target {
         None => ex.uniform_robot_pose(),
         Some(t) => ex.generate(representative, t, &desired[t]),
